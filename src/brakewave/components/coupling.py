@@ -1,0 +1,96 @@
+"""Shock-and-traction elements between two vehicles: side buffers (compression) and draw gear
+with screw coupling (tension).
+
+The characteristic of each side is the piecewise-linear *loading* curve
+
+- force 0 at the end of the slack (free play), rising on a stiff first branch to the preload
+  ``P_o`` at the precompression stroke ``Δx_1``,
+- stiffness ``c_1`` up to the inflection stroke ``Δx_2``,
+- stiffness ``c_2`` up to the end of ``stroke``,
+- ``solid_stiffness`` beyond (the elements go solid),
+
+and an *unloading* curve ``(1 − β_0)`` times the loading curve, where ``β_0`` is the
+energy-absorption ratio (the share of the loading work absorbed in a load–unload cycle). The
+force moves between the two curves with the sign of the deflection rate, blended over
+``transition_speed`` (see :mod:`brakewave.physics.coupling`).
+
+Values describe the whole interface between two vehicles (both buffer pairs and both draw
+hooks), not one buffer. Sources: seed model; physics.md §5.
+"""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from brakewave.components.base import Component, Damping, Force, Fraction, Length, Speed, Stiffness
+
+__all__ = ["Coupling", "CouplingSide"]
+
+
+class CouplingSide(Component):
+    """One side (buffers or draw gear) of a coupling characteristic."""
+
+    slack: Length = Field(0.0, ge=0.0, le=0.5, description="Free play before contact [m].")
+    preload: Force = Field(
+        ..., ge=0.0, le=5.0e6, description="Pre-compression (preload) force P_o [N]."
+    )
+    precompression: Length = Field(
+        ...,
+        gt=0.0,
+        le=0.1,
+        description="Stroke Δx_1 over which the force rises from 0 to the preload [m].",
+    )
+    stiffness_1: Stiffness = Field(
+        ..., ge=0.0, le=1.0e9, description="Stiffness c_1 of the first working branch [N/m]."
+    )
+    inflection_stroke: Length = Field(
+        ..., gt=0.0, le=1.0, description="Stroke Δx_2 where the slope changes to c_2 [m]."
+    )
+    stiffness_2: Stiffness = Field(
+        ..., ge=0.0, le=1.0e9, description="Stiffness c_2 of the second branch [N/m]."
+    )
+    stroke: Length = Field(..., gt=0.0, le=1.0, description="End of stroke (solid) [m].")
+    solid_stiffness: Stiffness = Field(
+        1.0e8,
+        gt=0.0,
+        le=1.0e10,
+        description="Stiffness beyond the end of stroke [N/m]; ~1e8 N/m (physics.md §5.3).",
+    )
+    energy_absorption: Fraction = Field(
+        ...,
+        ge=0.0,
+        lt=1.0,
+        description="Energy-absorption ratio β_0 (absorbed / loading work) [-].",
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> CouplingSide:
+        if not self.precompression < self.inflection_stroke < self.stroke:
+            raise ValueError(
+                "strokes must satisfy precompression < inflection_stroke < stroke "
+                f"(got {self.precompression} m, {self.inflection_stroke} m, {self.stroke} m)"
+            )
+        return self
+
+
+class Coupling(Component):
+    """A shock-and-traction element: buffers in compression, draw gear in tension."""
+
+    name: str = Field("coupling", description="Library name.")
+    description: str = ""
+    source: str = ""
+    buffers: CouplingSide = Field(..., description="Compression side (side buffers).")
+    draw_gear: CouplingSide = Field(..., description="Tension side (draw gear, screw coupling).")
+    damping: Damping = Field(
+        0.0,
+        ge=0.0,
+        le=1.0e7,
+        description="Linear viscous damping ρ in parallel with both sides [N·s/m].",
+    )
+    transition_speed: Speed = Field(
+        0.01,
+        gt=0.0,
+        le=1.0,
+        description="Deflection-rate scale of the loading/unloading blend [m/s]; choice, "
+        "see docs/model.md.",
+    )

@@ -1,0 +1,62 @@
+"""Running resistance laws of one vehicle, selected by ``law``.
+
+Every law reduces to the generic quadratic used by the kernel,
+
+    R(v) = a + b·v + c·(v + Δv)²      [N], v ≥ 0 the vehicle's speed [m/s],
+
+(:func:`brakewave.physics.resistance.running_resistance`); the mapping from each law's own
+coefficients is in :mod:`brakewave.physics.resistance`. Sources: physics.md §4.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from brakewave.components.base import Component, Fraction, Speed, quantity
+
+__all__ = ["Davis", "NoResistance", "Resistance", "Specific"]
+
+_Linear = quantity("N*s/m")
+_Quadratic = quantity("N*s^2/m^2")
+_Force = quantity("N")
+
+
+class NoResistance(Component):
+    """No running resistance."""
+
+    law: Literal["none"] = "none"
+
+
+class Davis(Component):
+    """Davis form with absolute coefficients: ``R = A + B·v + C·(v + Δv)²`` (Davis 1926;
+    physics.md §4.1; the head-wind allowance Δv as in Wende 2003, physics.md §4.2)."""
+
+    law: Literal["davis"] = "davis"
+    a: _Force = Field(..., ge=0.0, description="Constant term A [N].")
+    b: _Linear = Field(0.0, ge=0.0, description="Linear term B [N·s/m].")
+    c: _Quadratic = Field(0.0, ge=0.0, description="Aerodynamic term C [N·s²/m²].")
+    headwind: Speed = Field(0.0, ge=0.0, le=30.0, description="Head-wind allowance Δv [m/s].")
+
+
+class Specific(Component):
+    """European specific form (Sauthoff for coaches, Strahl for wagons; Wende 2003, Brünger &
+    Dahlhaus 2014, via TrainRuns.jl; physics.md §4.2):
+
+    ``R = m·g·[f0 + f1·v/v00 + f2·((v + Δv)/v00)²]`` with v00 = 100 km/h.
+    """
+
+    law: Literal["specific"] = "specific"
+    f0: Fraction = Field(..., ge=0.0, le=0.05, description="Constant term f0 [-] (1.9 ‰ = 0.0019).")
+    f1: Fraction = Field(0.0, ge=0.0, le=0.05, description="Linear term f1 [-].")
+    f2: Fraction = Field(0.0, ge=0.0, le=0.05, description="Quadratic term f2 [-].")
+    headwind: Speed = Field(
+        15.0 / 3.6, ge=0.0, le=30.0, description="Head-wind allowance Δv [m/s]; 15 km/h (Wende)."
+    )
+    reference_speed: Speed = Field(
+        100.0 / 3.6, gt=0.0, description="Reference speed v00 [m/s]; 100 km/h (Wende)."
+    )
+
+
+Resistance = Annotated[NoResistance | Davis | Specific, Field(discriminator="law")]

@@ -1,0 +1,41 @@
+"""The track under the train: gradient, constant or as a profile along the line."""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from brakewave.components.base import Component, Fraction
+
+__all__ = ["GradientProfile", "Track"]
+
+
+class GradientProfile(Component):
+    """Gradient as a step function of the distance from the train's starting point: the
+    gradient ``gradient[k]`` applies from ``position[k]`` [m] to the next position."""
+
+    position: list[float] = Field(..., min_length=1, description="Start of each section [m].")
+    gradient: list[float] = Field(
+        ..., min_length=1, description="Gradient of each section, rise/run [-] (positive up)."
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> GradientProfile:
+        if len(self.position) != len(self.gradient):
+            raise ValueError("'position' and 'gradient' must have the same length")
+        if any(b <= a for a, b in zip(self.position, self.position[1:], strict=False)):
+            raise ValueError("profile positions must increase strictly")
+        if any(abs(g) > 0.1 for g in self.gradient):
+            raise ValueError("gradients must lie within ±100 ‰")
+        return self
+
+
+class Track(Component):
+    """Track data. Gradient force per vehicle: ``G = m·g·i`` (small-angle, physics.md §4.4),
+    positive gradient = uphill in the direction of travel (it helps the brakes)."""
+
+    gradient: Fraction = Field(
+        0.0, ge=-0.1, le=0.1, description="Constant gradient i [-]; '5 permille' = 0.005."
+    )
+    profile: GradientProfile | None = Field(
+        None, description="Optional gradient profile; replaces 'gradient'."
+    )

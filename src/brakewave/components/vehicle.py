@@ -1,0 +1,48 @@
+"""One vehicle of the train: a rigid mass with its brake, distributor and running resistance."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from brakewave.components.base import Component, Fraction, Length, Mass
+from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor
+from brakewave.components.resistance import NoResistance, Resistance
+
+__all__ = ["Vehicle"]
+
+
+class Vehicle(Component):
+    """A vehicle (seed eq. 1: one rigid mass m_i).
+
+    The inertia in the equation of motion is ``mass_total · (1 + rotating_mass_fraction)``;
+    gravity and resistance act on ``mass_total = mass + load``.
+    """
+
+    name: str = Field("vehicle", description="Library name.")
+    description: str = ""
+    source: str = ""
+    mass: Mass = Field(..., gt=0.0, le=1.0e6, description="Vehicle mass (tare or total) [kg].")
+    load: Mass = Field(0.0, ge=0.0, le=1.0e6, description="Payload added to mass [kg].")
+    rotating_mass_fraction: Fraction = Field(
+        0.048,
+        ge=0.0,
+        le=0.5,
+        description="Equivalent rotating mass / mass [-]; 4.8 % for a disc-braked coach "
+        "(EN 14531-1 example, physics.md §3.2).",
+    )
+    length: Length = Field(26.4, gt=0.0, le=100.0, description="Length over buffers [m].")
+    axles: int = Field(4, ge=1, le=16, description="Number of axles [-].")
+    brake: BrakeEquipment | None = Field(
+        default_factory=DiscBrake, description="Friction brake; None for an unbraked vehicle."
+    )
+    distributor: Distributor = Field(default_factory=Distributor)
+    resistance: Resistance = Field(default_factory=NoResistance)
+    coupling: str = Field(
+        "uic-buffers-110mm-screw-coupling",
+        description="Library name of the coupling at this vehicle's rear end.",
+    )
+
+    @property
+    def mass_total(self) -> float:
+        """Mass including payload [kg]."""
+        return self.mass + self.load

@@ -1,0 +1,81 @@
+"""A scenario: the train, the driver's brake command, the initial speed, the track and the
+solver settings. It is everything a simulation needs, validated."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, model_validator
+
+from brakewave.components import Track
+from brakewave.components.base import Component, Speed, Time
+from brakewave.train import Train
+
+__all__ = ["BrakeCommand", "Scenario", "SolverSettings"]
+
+
+class BrakeCommand(Component):
+    """The driver's brake command.
+
+    ``kind = "emergency"`` vents the brake pipe at ``time`` from the driver's brake valve in
+    vehicle ``position`` (1 = the front). The braking wave then runs along the brake pipe at
+    ``propagation_speed``: it reaches vehicle i at ``time + |s_i − s_valve| / c`` where s is the
+    distance along the train of the vehicle's centre (the valve at the leading end of the
+    valve's vehicle when it is the first or the last vehicle, otherwise at its centre).
+    """
+
+    kind: Literal["emergency"] = "emergency"
+    time: Time = Field(0.0, ge=0.0, le=3600.0, description="Time of the command [s].")
+    position: int = Field(
+        1, ge=1, description="Vehicle holding the driver's brake valve (1 = front) [-]."
+    )
+    propagation_speed: Speed = Field(
+        250.0,
+        gt=0.0,
+        le=400.0,
+        description="Braking-wave propagation velocity [m/s]; 250 m/s, UIC 540 minimum for an "
+        "emergency application (physics.md §1.5).",
+    )
+
+
+class SolverSettings(Component):
+    """Numerical settings. ``tolerance`` is the relative tolerance of the adaptive step
+    control; absolute tolerances are derived from it and the scenario's scales."""
+
+    engine: Literal["fast", "scipy"] = Field("fast", description="Integration engine.")
+    tolerance: float = Field(
+        1.0e-6, gt=1.0e-12, le=1.0e-2, description="Relative tolerance [-]."
+    )
+    max_time: Time = Field(600.0, gt=0.0, le=36_000.0, description="Time limit [s].")
+    output_step: Time = Field(
+        0.02, gt=0.0, le=10.0, description="Interval of the output samples [s]."
+    )
+    max_steps: int = Field(5_000_000, ge=100, description="Maximum number of steps [-].")
+
+
+class Scenario(Component):
+    """Everything one simulation needs."""
+
+    name: str = Field("scenario", description="Name of the scenario.")
+    description: str = ""
+    train: Train
+    initial_speed: Speed = Field(..., gt=0.0, le=150.0, description="Initial speed [m/s].")
+    brake_command: BrakeCommand = Field(default_factory=BrakeCommand)
+    track: Track = Field(default_factory=Track)
+    running_resistance: bool = Field(
+        True, description="Include running resistance (off = the founding paper's first "
+        "approximation)."
+    )
+    solver: SolverSettings = Field(default_factory=SolverSettings)
+    seed: int = Field(0, ge=0, description="Seed of every random draw [-].")
+    source_file: str | None = Field(None, description="File the scenario was read from.")
+
+    @model_validator(mode="after")
+    def _check(self) -> Scenario:
+        n = self.train.n_vehicles
+        if self.brake_command.position > n:
+            raise ValueError(
+                f"brake_command.position {self.brake_command.position} is outside the train "
+                f"(1 … {n})"
+            )
+        return self

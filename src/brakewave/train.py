@@ -1,0 +1,42 @@
+"""The train: an ordered list of vehicles (vehicle 1 at the front) and the n − 1 couplings
+between them (coupling j joins vehicles j and j + 1)."""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from brakewave.components import Coupling, Vehicle
+from brakewave.components.base import Component
+
+__all__ = ["Train"]
+
+
+class Train(Component):
+    """An ordered composition. ``couplings[j]`` joins ``vehicles[j]`` and ``vehicles[j + 1]``."""
+
+    vehicles: tuple[Vehicle, ...] = Field(..., min_length=1, description="Front to rear.")
+    couplings: tuple[Coupling, ...] = Field((), description="n − 1 couplings, front to rear.")
+
+    @model_validator(mode="after")
+    def _check(self) -> Train:
+        if len(self.couplings) != len(self.vehicles) - 1:
+            raise ValueError(
+                f"a train of {len(self.vehicles)} vehicles needs {len(self.vehicles) - 1} "
+                f"couplings, got {len(self.couplings)}"
+            )
+        return self
+
+    @property
+    def n_vehicles(self) -> int:
+        """Number of vehicles n [-]."""
+        return len(self.vehicles)
+
+    @property
+    def length(self) -> float:
+        """Length over buffers [m]."""
+        return sum(v.length for v in self.vehicles)
+
+    @property
+    def mass(self) -> float:
+        """Total mass including payload [kg]."""
+        return sum(v.mass_total for v in self.vehicles)

@@ -1,0 +1,96 @@
+"""Quantities at the edges: unit strings are turned into SI floats once, where they are read.
+
+A scenario value may be a plain number (taken to be in SI units already) or a string with a
+unit, parsed by pint: ``"30 t"``, ``"250 km/h"``, ``"245 mm"``, ``"3.8 bar"``, ``"5 permille"``.
+The core never converts.
+
+>>> to_si("250 km/h", "m/s")
+69.44444444444444
+>>> to_si("3.8 bar", "Pa")
+380000.0
+>>> to_si(12.5, "m")
+12.5
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any
+
+__all__ = ["QuantityType", "UnitParseError", "si_unit_label", "to_si"]
+
+
+class UnitParseError(ValueError):
+    """A value could not be read as a quantity of the expected dimension."""
+
+
+@lru_cache(maxsize=1)
+def _registry() -> Any:
+    import pint  # imported lazily: building the registry costs a few hundred ms
+
+    registry = pint.UnitRegistry()
+    return registry
+
+
+def to_si(value: object, unit: str) -> float:
+    """Convert ``value`` to a float in the SI unit ``unit``.
+
+    Parameters
+    ----------
+    value : float or str
+        A number (already in ``unit``) or a string with a unit, e.g. ``"30 t"``.
+    unit : str
+        The SI unit the result is expressed in, e.g. ``"kg"``, ``"m/s"``, ``"Pa"``, ``""``
+        for a dimensionless value (then ``"60 %"`` gives 0.6).
+
+    Returns
+    -------
+    float
+        The value in ``unit``.
+
+    Raises
+    ------
+    UnitParseError
+        If the string cannot be parsed or has the wrong dimension.
+    """
+    if isinstance(value, bool):
+        raise UnitParseError(f"expected a quantity in {si_unit_label(unit)}, got a boolean")
+    if isinstance(value, int | float):
+        return float(value)
+    if not isinstance(value, str):
+        raise UnitParseError(
+            f"expected a number or a string with a unit ({si_unit_label(unit)})"
+        )
+    registry = _registry()
+    text = value.strip().replace("‰", " permille")
+    try:
+        quantity = registry.Quantity(text)
+    except Exception as exc:  # pint raises several unrelated types for bad strings
+        raise UnitParseError(f"cannot read {value!r} as a quantity: {exc}") from None
+    try:
+        if unit:
+            return float(quantity.to(unit).magnitude)
+        return float(quantity.to("dimensionless").magnitude)
+    except Exception:
+        raise UnitParseError(
+            f"{value!r} has the wrong dimension: expected a quantity convertible to "
+            f"{si_unit_label(unit)}"
+        ) from None
+
+
+def si_unit_label(unit: str) -> str:
+    """Human-readable label of an SI unit (``""`` becomes ``"a dimensionless number"``)."""
+    return unit if unit else "a dimensionless number"
+
+
+@dataclass(frozen=True)
+class QuantityType:
+    """Marker carried in the metadata of a pydantic field that holds a quantity.
+
+    ``Annotated[float, QuantityType("kg")]`` tells the validators (see
+    :mod:`brakewave.components.base`) to accept ``"30 t"`` and store 30000.0, and tells the
+    error formatter which unit to name in a valid range.
+    """
+
+    unit: str
