@@ -10,9 +10,10 @@ The characteristic of each side is the piecewise-linear *loading* curve
 - ``solid_stiffness`` beyond (the elements go solid),
 
 and an *unloading* curve ``(1 − β_0)`` times the loading curve, where ``β_0`` is the
-energy-absorption ratio (the share of the loading work absorbed in a load–unload cycle). The
-force moves between the two curves with the sign of the deflection rate, blended over
-``transition_speed`` (see :mod:`brakewave.physics.coupling`).
+energy-absorption ratio (the share of the loading work absorbed in a load–unload cycle). After
+the deflection reverses, the force moves from one curve to the other over about
+``transition_stroke`` of deflection (a rate-independent hysteresis state, see
+:mod:`brakewave.physics.coupling`).
 
 Values describe the whole interface between two vehicles (both buffer pairs and both draw
 hooks), not one buffer. Sources: seed model; physics.md §5.
@@ -22,7 +23,7 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from brakewave.components.base import Component, Damping, Force, Fraction, Length, Speed, Stiffness
+from brakewave.components.base import Component, Damping, Force, Fraction, Length, Stiffness
 
 __all__ = ["Coupling", "CouplingSide"]
 
@@ -87,10 +88,10 @@ class Coupling(Component):
         le=1.0e7,
         description="Linear viscous damping ρ in parallel with both sides [N·s/m].",
     )
-    transition_speed: Speed = Field(
-        0.01,
+    transition_stroke: Length = Field(
+        0.002,
         gt=0.0,
-        le=1.0,
-        description="Deflection-rate scale of the loading/unloading blend [m/s]; choice, "
-        "see docs/model.md.",
+        le=0.05,
+        description="Deflection over which the force moves from the loading to the "
+        "unloading curve after a reversal [m]; choice, see docs/model.md.",
     )

@@ -1,0 +1,202 @@
+"""Turn a validated :class:`~brakewave.scenario.Scenario` into the flat arrays the kernels use.
+
+This is the only place where objects become numbers in columns; the column layouts are defined
+next to the force laws that read them (:mod:`brakewave.physics.motion`,
+:mod:`brakewave.physics.coupling`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from brakewave.components import Coupling, Vehicle
+from brakewave.physics import coupling as pc
+from brakewave.physics import motion as pm
+from brakewave.physics.brakes import brake_gain, cylinder_area, filling_table
+from brakewave.physics.resistance import resistance_coefficients
+from brakewave.scenario import Scenario
+
+__all__ = ["Problem", "assemble", "wave_arrival_times"]
+
+FloatArray = np.ndarray
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A scenario as arrays (SI units). ``veh`` and ``cpl`` rows follow the column layouts of
+    :mod:`brakewave.physics.motion` and :mod:`brakewave.physics.coupling`."""
+
+    n: int
+    veh: FloatArray
+    fill_t: FloatArray
+    fill_f: FloatArray
+    fill_n: np.ndarray
+    cpl: FloatArray
+    profile_x: FloatArray
+    profile_g: FloatArray
+    y0: FloatArray
+    atol: FloatArray
+    rtol: float
+    t0: float
+    t_end: float
+    output_step: float
+    max_steps: int
+    diagram_end: FloatArray
+    first_phase_end: FloatArray
+
+    @property
+    def inertia(self) -> FloatArray:
+        """Inertial mass m_i (1 + ξ_i) of each vehicle [kg]."""
+        return self.veh[:, pm.V_INERTIA]
+
+
+def vehicle_centres(vehicles: tuple[Vehicle, ...]) -> FloatArray:
+    """Distance of each vehicle's centre behind the front of the train [m]."""
+    lengths = np.array([v.length for v in vehicles])
+    return np.cumsum(lengths) - lengths / 2
+
+
+def wave_arrival_times(scenario: Scenario) -> FloatArray:
+    """Time the braking wave reaches each vehicle's distributor [s]: the command time plus
+    the brake-pipe distance from the driver's brake valve divided by the propagation speed."""
+    vehicles = scenario.train.vehicles
+    command = scenario.brake_command
+    centres = vehicle_centres(vehicles)
+    k = command.position - 1
+    if k == 0:
+        valve = 0.0
+    elif k == len(vehicles) - 1:
+        valve = float(scenario.train.length)
+    else:
+        valve = float(centres[k])
+    return command.time + np.abs(centres - valve) / command.propagation_speed
+
+
+def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool) -> FloatArray:
+    row = np.zeros(pm.N_VEHICLE_PARAMS)
+    mass = vehicle.mass_total
+    row[pm.V_INERTIA] = mass * (1.0 + vehicle.rotating_mass_fraction)
+    row[pm.V_MASS] = mass
+    row[pm.V_START] = start + vehicle.distributor.sensitivity_delay
+    row[pm.V_PMAX] = vehicle.distributor.max_pressure
+    if vehicle.brake is not None:
+        row[pm.V_AREA] = cylinder_area(vehicle.brake)
+        row[pm.V_OPPOSING] = vehicle.brake.return_spring_force + vehicle.brake.slack_adjuster_force
+        row[pm.V_GAIN] = brake_gain(vehicle.brake)
+        row[pm.V_FRICTION] = vehicle.brake.pad_friction
+    if resistance:
+        a, b, c, dv = resistance_coefficients(vehicle.resistance, mass)
+        row[pm.V_RES_A], row[pm.V_RES_B], row[pm.V_RES_C], row[pm.V_RES_DV] = a, b, c, dv
+    row[pm.V_OFFSET] = offset
+    return row
+
+
+def _coupling_row(coupling: Coupling) -> FloatArray:
+    row = np.zeros(pc.N_COUPLING_PARAMS)
+    for offset, side in ((0, coupling.buffers), (pc.T_OFFSET, coupling.draw_gear)):
+        row[offset + pc.S_SLACK] = side.slack
+        row[offset + pc.S_PRELOAD] = side.preload
+        row[offset + pc.S_PRECOMPRESSION] = side.precompression
+        row[offset + pc.S_C1] = side.stiffness_1
+        row[offset + pc.S_INFLECTION] = side.inflection_stroke
+        row[offset + pc.S_C2] = side.stiffness_2
+        row[offset + pc.S_STROKE] = side.stroke
+        row[offset + pc.S_SOLID] = side.solid_stiffness
+        row[offset + pc.C_BETA] = side.energy_absorption
+    row[pc.C_DAMPING] = coupling.damping
+    row[pc.C_TRANSITION] = coupling.transition_stroke
+    return row
+
+
+def _filling_tables(vehicles: tuple[Vehicle, ...]):
+    tables = [filling_table(v.distributor) for v in vehicles]
+    width = max(len(t) for t, _ in tables)
+    fill_t = np.zeros((len(vehicles), width))
+    fill_f = np.zeros((len(vehicles), width))
+    fill_n = np.zeros(len(vehicles), dtype=np.int64)
+    for i, (times, fractions) in enumerate(tables):
+        fill_t[i, : len(times)] = times
+        fill_f[i, : len(times)] = fractions
+        fill_n[i] = len(times)
+    return fill_t, fill_f, fill_n
+
+
+def _profile(scenario: Scenario) -> tuple[FloatArray, FloatArray]:
+    profile = scenario.track.profile
+    if profile is None:
+        return np.zeros(1), np.array([scenario.track.gradient])
+    return np.asarray(profile.position, float), np.asarray(profile.gradient, float)
+
+
+def _tolerances(n: int, v0: float, kinetic: float, tol: float) -> FloatArray:
+    """Absolute tolerances per state component: the relative tolerance times a scale of each
+    quantity (1 m for the front position, 0.1 m for deflections, 1 m/s for speeds, 1 for the
+    hysteresis states, the initial kinetic energy for the work integrals)."""
+    atol = np.empty(pm.state_size(n))
+    atol[0] = tol * 1.0
+    atol[1:n] = tol * 0.1
+    atol[n : 2 * n] = tol * 1.0
+    atol[2 * n : 3 * n - 1] = tol * 1.0
+    atol[3 * n - 1 :] = tol * max(kinetic, 1.0)
+    return atol
+
+
+def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
+    """Flatten ``scenario`` into a :class:`Problem`; ``tolerance`` overrides the scenario's."""
+    vehicles = scenario.train.vehicles
+    n = len(vehicles)
+    arrivals = wave_arrival_times(scenario)
+    centres = vehicle_centres(vehicles)
+    veh = np.array(
+        [
+            _vehicle_row(v, arrivals[i], centres[i], scenario.running_resistance)
+            for i, v in enumerate(vehicles)
+        ]
+    )
+    cpl = np.array([_coupling_row(c) for c in scenario.train.couplings]).reshape(
+        max(n - 1, 0), pc.N_COUPLING_PARAMS
+    )
+    if n == 1:  # keep a dummy row so the kernels' array types stay fixed
+        cpl = np.zeros((1, pc.N_COUPLING_PARAMS)) + 1.0
+    fill_t, fill_f, fill_n = _filling_tables(vehicles)
+    profile_x, profile_g = _profile(scenario)
+    v0 = scenario.initial_speed
+    y0 = np.zeros(pm.state_size(n))
+    y0[n : 2 * n] = v0
+    tol = scenario.solver.tolerance if tolerance is None else tolerance
+    kinetic = 0.5 * float(veh[:, pm.V_INERTIA].sum()) * v0**2
+    diagram_end = veh[:, pm.V_START] + fill_t[np.arange(n), fill_n - 1]
+    first_phase_end = veh[:, pm.V_START] + np.array(
+        [_first_phase_duration(v, fill_t[i], fill_n[i]) for i, v in enumerate(vehicles)]
+    )
+    return Problem(
+        n=n,
+        veh=veh,
+        fill_t=fill_t,
+        fill_f=fill_f,
+        fill_n=fill_n,
+        cpl=cpl,
+        profile_x=profile_x,
+        profile_g=profile_g,
+        y0=y0,
+        atol=_tolerances(n, v0, kinetic, tol),
+        rtol=tol,
+        t0=0.0,
+        t_end=scenario.solver.max_time,
+        output_step=scenario.solver.output_step,
+        max_steps=scenario.solver.max_steps,
+        diagram_end=diagram_end,
+        first_phase_end=first_phase_end,
+    )
+
+
+def _first_phase_duration(vehicle: Vehicle, times: FloatArray, count: int) -> float:
+    """Duration of the first phase [s]: the parameter, or for a table the time at which the
+    diagram first reaches 10 % of the maximum."""
+    distributor = vehicle.distributor
+    if distributor.table is None:
+        return distributor.first_phase_time
+    fractions = np.asarray(distributor.table.pressure_fraction)
+    return float(np.interp(0.1, np.maximum.accumulate(fractions), times[:count]))

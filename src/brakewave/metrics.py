@@ -1,0 +1,132 @@
+"""Derived results: stopping distance and time, peak coupling forces, braking phases and the
+energy audit. Pure functions of the engine's output and the assembled problem."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from brakewave.assembly import Problem
+from brakewave.engines.common import RawSolution
+from brakewave.physics import motion as pm
+from brakewave.physics.coupling import coupling_stored_energy
+
+__all__ = ["Metrics", "brake_effective_times", "compute_metrics", "energy_audit"]
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Metrics of one run (SI units; coupling j at index j − 1; tension as magnitudes)."""
+
+    stopped: bool
+    stopping_distance: float
+    stopping_time: float
+    vehicle_stopping_distance: np.ndarray
+    vehicle_stopping_time: np.ndarray
+    max_compression: np.ndarray
+    max_compression_time: np.ndarray
+    max_tension: np.ndarray
+    max_tension_time: np.ndarray
+    first_phase_end_time: np.ndarray
+    brake_effective_time: np.ndarray
+    all_forces_equal_time: float
+    max_deceleration: np.ndarray
+    energy: dict[str, float]
+
+
+def brake_effective_times(problem: Problem) -> np.ndarray:
+    """Time at which each vehicle's brake force becomes positive [s]: when the cylinder force
+    first exceeds the return spring and slack regulator (NaN for a vehicle that never brakes).
+    """
+    out = np.full(problem.n, np.nan)
+    for i in range(problem.n):
+        row = problem.veh[i]
+        if row[pm.V_AREA] <= 0.0 or row[pm.V_GAIN] <= 0.0 or row[pm.V_FRICTION] <= 0.0:
+            continue
+        threshold = row[pm.V_OPPOSING] / (row[pm.V_AREA] * row[pm.V_PMAX])
+        count = problem.fill_n[i]
+        times, fractions = problem.fill_t[i, :count], problem.fill_f[i, :count]
+        above = np.nonzero(fractions > threshold)[0]
+        if above.size == 0:
+            continue
+        k = above[0]
+        if k == 0:
+            out[i] = row[pm.V_START]
+            continue
+        w = (threshold - fractions[k - 1]) / (fractions[k] - fractions[k - 1])
+        out[i] = row[pm.V_START] + times[k - 1] + w * (times[k] - times[k - 1])
+    return out
+
+
+def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
+    """Energy balance over the run [J]: kinetic energy lost against the work of the brakes,
+    the running resistance, gravity and the couplings (stored + dissipated), with the
+    relative residual ``(ΔKE − ΣW) / KE_0``."""
+    n = problem.n
+    inertia = problem.inertia
+    y0, y_end = raw.y[0], raw.y[-1]
+    kinetic_0 = 0.5 * float(np.sum(inertia * y0[n : 2 * n] ** 2))
+    kinetic_end = 0.5 * float(np.sum(inertia * y_end[n : 2 * n] ** 2))
+    brake = float(np.sum(y_end[3 * n - 1 : 4 * n - 1]))
+    resistance = float(y_end[4 * n - 1])
+    gravity = float(y_end[4 * n])
+    coupling = float(y_end[4 * n + 1])
+    stored = float(
+        sum(coupling_stored_energy(y_end[1 + j], problem.cpl, j) for j in range(n - 1))
+    )
+    lost = kinetic_0 - kinetic_end
+    residual = (lost - brake - resistance - gravity - coupling) / kinetic_0
+    return {
+        "initial_kinetic_energy": kinetic_0,
+        "kinetic_energy_lost": lost,
+        "brake_work": brake,
+        "resistance_work": resistance,
+        "gravity_work": gravity,
+        "coupling_work": coupling,
+        "coupling_stored": stored,
+        "coupling_dissipated": coupling - stored,
+        "residual": residual,
+    }
+
+
+def _position_at(raw: RawSolution, time: float, n: int) -> np.ndarray:
+    """Positions of all vehicles at ``time`` [m], interpolated between output samples."""
+    x_front = raw.y[:, 0]
+    positions = x_front[:, None] + np.concatenate(
+        [np.zeros((raw.y.shape[0], 1)), np.cumsum(raw.y[:, 1:n], axis=1)], axis=1
+    )
+    return np.array([np.interp(time, raw.t, positions[:, i]) for i in range(n)])
+
+
+def compute_metrics(
+    problem: Problem, raw: RawSolution, acceleration: np.ndarray, command_time: float
+) -> Metrics:
+    """All metrics of a run; distances and times are counted from the brake command."""
+    n = problem.n
+    stopped = raw.status == 0
+    x_command = _position_at(raw, command_time, n)
+    x_end = _position_at(raw, raw.t[-1], n)
+    vehicle_distance = x_end - x_command
+    vehicle_time = raw.stop_time - command_time
+    if stopped:
+        stopping_time = float(np.max(vehicle_time))
+        stopping_distance = float(vehicle_distance[0])
+    else:
+        stopping_time = stopping_distance = float("nan")
+    return Metrics(
+        stopped=stopped,
+        stopping_distance=stopping_distance,
+        stopping_time=stopping_time,
+        vehicle_stopping_distance=vehicle_distance,
+        vehicle_stopping_time=vehicle_time,
+        max_compression=raw.max_compression,
+        max_compression_time=raw.max_compression_time,
+        max_tension=raw.max_tension,
+        max_tension_time=raw.max_tension_time,
+        first_phase_end_time=problem.first_phase_end,
+        brake_effective_time=brake_effective_times(problem),
+        all_forces_equal_time=float(np.max(problem.diagram_end)),
+        max_deceleration=np.max(-acceleration, axis=0),
+        energy=energy_audit(problem, raw),
+    )

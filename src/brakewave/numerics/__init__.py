@@ -1,0 +1,1 @@
+"""Integrators that know nothing of trains."""

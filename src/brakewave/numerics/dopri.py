@@ -1,0 +1,117 @@
+"""Dormand–Prince 5(4) embedded Runge–Kutta pair: coefficients, error norm, step-size control
+and dense output, as small numba functions a driver loop composes.
+
+Coefficients: J. R. Dormand and P. J. Prince, "A family of embedded Runge–Kutta formulae",
+J. Comput. Appl. Math. 6 (1980) 19–26; the continuous extension and the PI step-size
+controller follow E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential
+Equations I*, 2nd ed., Springer 1993, §II.4–II.6. The method is FSAL (the last stage is the
+derivative at the new point) and its dense output is of order 4.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "A",
+    "B",
+    "C",
+    "D",
+    "E",
+    "dense_coefficients",
+    "dense_eval",
+    "error_norm",
+    "next_step_factor",
+]
+
+C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+A = np.array(
+    [
+        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [1 / 5, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [3 / 40, 9 / 40, 0.0, 0.0, 0.0, 0.0],
+        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0, 0.0],
+        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0, 0.0],
+        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656, 0.0],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+    ]
+)
+B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0])
+"""Fifth-order weights (the propagated solution)."""
+E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
+"""Difference between the fifth- and fourth-order weights (the error estimate)."""
+D = np.array(
+    [
+        -12715105075 / 11282082432,
+        0.0,
+        87487479700 / 32700410799,
+        -10690763975 / 1880347072,
+        701980252875 / 199316789632,
+        -1453857185 / 822651844,
+        69997945 / 29380423,
+    ]
+)
+"""Weights of the fourth-order continuous extension (Hairer et al., dense output of DOPRI5)."""
+
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+BETA = 0.04
+"""PI controller constants (Hairer et al. §IV.2, as in their DOPRI5 code)."""
+
+
+@njit(cache=True)
+def error_norm(y0, y1, err, atol, rtol):
+    """RMS of the error estimate ``err`` scaled by ``atol + rtol·max(|y0|, |y1|)``."""
+    total = 0.0
+    m = y0.shape[0]
+    for k in range(m):
+        scale = atol[k] + rtol * max(abs(y0[k]), abs(y1[k]))
+        q = err[k] / scale
+        total += q * q
+    return np.sqrt(total / m)
+
+
+@njit(cache=True)
+def next_step_factor(err, previous_err, accepted):
+    """Factor h_new / h of the PI controller for error norm ``err`` (≤ 1 accepted).
+
+    ``previous_err`` is the norm of the last accepted step (1e-4 at the start).
+    """
+    expo = 0.2 - 0.75 * BETA
+    if err == 0.0:
+        return MAX_FACTOR
+    fac = err**expo
+    if accepted:
+        fac = fac / previous_err**BETA
+        fac = min(1.0 / MIN_FACTOR, max(1.0 / MAX_FACTOR, fac / SAFETY))
+        return 1.0 / fac
+    return 1.0 / min(1.0 / MIN_FACTOR, fac / SAFETY)
+
+
+@njit(cache=True)
+def dense_coefficients(y0, y1, k, h, out):
+    """Coefficients of the continuous extension over one step; ``k`` holds the 7 stages as
+    rows, ``out`` is a (5, m) array filled in place."""
+    m = y0.shape[0]
+    for i in range(m):
+        dy = y1[i] - y0[i]
+        bspl = h * k[0, i] - dy
+        out[0, i] = y0[i]
+        out[1, i] = dy
+        out[2, i] = bspl
+        out[3, i] = dy - h * k[6, i] - bspl
+        acc = 0.0
+        for s in range(7):
+            acc += D[s] * k[s, i]
+        out[4, i] = h * acc
+
+
+@njit(cache=True)
+def dense_eval(coef, theta, i):
+    """Component ``i`` of the dense output at ``theta`` = (t − t_0)/h ∈ [0, 1]."""
+    t1 = 1.0 - theta
+    return coef[0, i] + theta * (
+        coef[1, i] + t1 * (coef[2, i] + theta * (coef[3, i] + t1 * coef[4, i]))
+    )

@@ -1,0 +1,174 @@
+"""Equations of motion of the train (seed eq. 1) as one right-hand side for the integrators.
+
+For vehicle i (1 = front), with coupling forces P_j positive in compression (P_0 = P_n = 0)::
+
+    m_i (1 + ξ_i) · ẍ_i = P_i − P_(i−1) − s_i·F_f,i(t, v_i) − s_i·R_i(|v_i|) − m_i·g·grad(x_i)
+
+where ``s_i`` = ±1 is the direction of motion of vehicle i (friction and resistance oppose
+the motion). A vehicle whose speed reaches zero is *stuck* (held by its brake): its speed and
+acceleration are zero until the other forces on it exceed what its brake can hold. The
+integrator handles the switch as an event, so the law needs no smoothing at standstill.
+
+State vector ``y`` (n vehicles, n − 1 couplings)::
+
+    y[0]                x_1, distance covered by the front vehicle [m]
+    y[1 : n]            d_j = x_(j+1) − x_j, coupling deflections, + compression [m]
+    y[n : 2n]           v_i, speeds [m/s]
+    y[2n : 3n−1]        z_j, coupling hysteresis states [-]
+    y[3n−1 : 4n−1]      brake work of each vehicle ∫ F_f,i |v_i| dt [J]
+    y[4n−1]             resistance work, all vehicles [J]
+    y[4n]               gravity work, all vehicles [J]
+    y[4n+1]             work done on the couplings ∫ Σ P_j ḋ_j dt [J]
+
+The work integrals make the energy audit an independent check of the integration.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from brakewave.physics.brakes import disc_brake_force, pressure_fraction
+from brakewave.physics.coupling import coupling_force, hysteresis_rate
+from brakewave.physics.resistance import GRAVITY, running_resistance
+
+__all__ = [
+    "N_VEHICLE_PARAMS",
+    "evaluate_forces",
+    "evaluate_samples",
+    "holding_margin",
+    "state_size",
+    "train_rhs",
+]
+
+# Column layout of one vehicle's parameter row (assembly.py fills it).
+V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = range(8)
+V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
+N_VEHICLE_PARAMS = 13
+
+
+@njit(cache=True)
+def state_size(n):
+    """Length of the state vector of a train of ``n`` vehicles."""
+    return 4 * n + 2
+
+
+@njit(cache=True, inline="always")
+def _gradient_at(position, profile_x, profile_g):
+    """Gradient [-] at ``position`` [m] of a step profile (first section extends backwards)."""
+    k = 0
+    while k + 1 < profile_x.shape[0] and profile_x[k + 1] <= position:
+        k += 1
+    return profile_g[k]
+
+
+@njit(cache=True, inline="always")
+def evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
+                    coupling_out, brake_out, pressure_out, gravity_out):
+    """Coupling forces, brake forces, cylinder pressures and gravity forces at (t, y).
+
+    Fills ``coupling_out`` (n − 1) [N], ``brake_out`` (n) [N, magnitude], ``pressure_out`` (n)
+    [Pa] and ``gravity_out`` (n) [N, positive = retarding]. Parameter rows are addressed by
+    index (no array views in the compiled inner loop).
+    """
+    for j in range(n - 1):
+        d_rate = y[n + j + 1] - y[n + j]
+        coupling_out[j] = coupling_force(y[1 + j], d_rate, y[2 * n + j], cpl, j)
+    position = y[0]
+    constant_grade = profile_x.shape[0] == 1
+    for i in range(n):
+        if i > 0:
+            position += y[i]
+        tau = t - veh[i, V_START]
+        p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
+        pressure_out[i] = p
+        brake_out[i] = disc_brake_force(p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN],
+                                        veh[i, V_FRICTION])
+        if constant_grade:
+            grade = profile_g[0]
+        else:
+            grade = _gradient_at(position - veh[i, V_OFFSET], profile_x, profile_g)
+        gravity_out[i] = veh[i, V_MASS] * GRAVITY * grade
+
+
+@njit(cache=True, inline="always")
+def train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
+              profile_g, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out):
+    """Right-hand side dy/dt of the train (layout in the module docstring), written into row
+    ``stage`` of the 2-D array ``dydt``.
+
+    ``stuck[i]`` is 1 for a vehicle held at standstill, ``direction[i]`` = ±1 the sign of its
+    motion otherwise. The force buffers are filled as in :func:`evaluate_forces`.
+    """
+    evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
+                    coupling_out, brake_out, pressure_out, gravity_out)
+    dydt[stage, 0] = y[n]
+    resistance_power = 0.0
+    gravity_power = 0.0
+    for i in range(n):
+        v = y[n + i]
+        dydt[stage, 3 * n - 1 + i] = brake_out[i] * abs(v)
+        if stuck[i]:
+            dydt[stage, n + i] = 0.0
+            continue
+        s = direction[i]
+        resistance = running_resistance(abs(v), veh[i, V_RES_A], veh[i, V_RES_B],
+                                        veh[i, V_RES_C], veh[i, V_RES_DV])
+        net = -s * (brake_out[i] + resistance) - gravity_out[i]
+        if i < n - 1:
+            net += coupling_out[i]
+        if i > 0:
+            net -= coupling_out[i - 1]
+        dydt[stage, n + i] = net / veh[i, V_INERTIA]
+        resistance_power += resistance * abs(v)
+        gravity_power += gravity_out[i] * v
+    coupling_power = 0.0
+    for j in range(n - 1):
+        d_rate = y[n + j + 1] - y[n + j]
+        dydt[stage, 1 + j] = d_rate
+        dydt[stage, 2 * n + j] = hysteresis_rate(d_rate, y[2 * n + j], cpl, j)
+        coupling_power += coupling_out[j] * d_rate
+    dydt[stage, 4 * n - 1] = resistance_power
+    dydt[stage, 4 * n] = gravity_power
+    dydt[stage, 4 * n + 1] = coupling_power
+
+
+@njit(cache=True)
+def holding_margin(i, n, coupling_force_values, brake_out, gravity_out):
+    """Net non-brake force on vehicle i [N] (positive forward) for a vehicle at standstill,
+    and whether its brake can hold it: returns (net force, brake force − |net force|)."""
+    net = -gravity_out[i]
+    if i < n - 1:
+        net += coupling_force_values[i]
+    if i > 0:
+        net -= coupling_force_values[i - 1]
+    return net, brake_out[i] - abs(net)
+
+
+@njit(cache=True)
+def evaluate_samples(t, y, stuck, direction, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
+                     profile_g):
+    """Accelerations, coupling forces, brake forces, cylinder pressures and gravity forces at
+    each output sample (rows of ``y``), from the same right-hand side the engines integrate."""
+    nt = t.shape[0]
+    m = y.shape[1]
+    n_c = max(n - 1, 1)
+    acceleration = np.zeros((nt, n))
+    coupling = np.zeros((nt, n_c))
+    brake = np.zeros((nt, n))
+    pressure = np.zeros((nt, n))
+    gravity = np.zeros((nt, n))
+    dydt = np.zeros((1, m))
+    cf = np.zeros(n_c)
+    bf = np.zeros(n)
+    pf = np.zeros(n)
+    gf = np.zeros(n)
+    for k in range(nt):
+        train_rhs(t[k], y[k], n, stuck[k], direction[k], veh, fill_t, fill_f, fill_n, cpl,
+                  profile_x, profile_g, dydt, 0, cf, bf, pf, gf)
+        acceleration[k] = dydt[0, n : 2 * n]
+        coupling[k] = cf
+        brake[k] = bf
+        pressure[k] = pf
+        gravity[k] = gf
+    return acceleration, coupling[:, : n - 1], brake, pressure, gravity

@@ -1,0 +1,55 @@
+"""Running resistance and gradient force of one vehicle (physics.md §4).
+
+All laws are reduced to ``R(v) = a + b·v + c·(v + Δv)²`` [N] for v ≥ 0 (see
+:mod:`brakewave.components.resistance`):
+
+- ``davis``: a = A, b = B, c = C, Δv = head-wind allowance (Davis 1926, physics.md §4.1);
+- ``specific`` (Sauthoff/Strahl, Wende 2003, physics.md §4.2):
+  ``R = m·g·[f0 + f1·v/v00 + f2·((v + Δv)/v00)²]`` → a = f0·m·g, b = f1·m·g/v00,
+  c = f2·m·g/v00²;
+- ``none``: all zero.
+
+Gradient force ``G = m·g·i`` with i the gradient (rise/run, positive uphill) (physics.md §4.4).
+"""
+
+from __future__ import annotations
+
+from numba import njit
+
+from brakewave.components import Davis, NoResistance, Specific
+
+__all__ = ["GRAVITY", "resistance_coefficients", "running_resistance"]
+
+GRAVITY = 9.80665
+"""Standard gravity [m/s²] (CGPM 1901)."""
+
+
+def _none(law: NoResistance, mass: float) -> tuple[float, float, float, float]:
+    return 0.0, 0.0, 0.0, 0.0
+
+
+def _davis(law: Davis, mass: float) -> tuple[float, float, float, float]:
+    return law.a, law.b, law.c, law.headwind
+
+
+def _specific(law: Specific, mass: float) -> tuple[float, float, float, float]:
+    weight = mass * GRAVITY
+    v00 = law.reference_speed
+    return law.f0 * weight, law.f1 * weight / v00, law.f2 * weight / v00**2, law.headwind
+
+
+_LAWS = {"none": _none, "davis": _davis, "specific": _specific}
+"""Registry: law name → function giving the kernel's coefficients (a, b, c, Δv)."""
+
+
+def resistance_coefficients(law, mass: float) -> tuple[float, float, float, float]:
+    """Coefficients (a [N], b [N·s/m], c [N·s²/m²], Δv [m/s]) of ``law`` for a vehicle of
+    ``mass`` [kg]."""
+    return _LAWS[law.law](law, mass)
+
+
+@njit(cache=True, inline="always")
+def running_resistance(speed, a, b, c, headwind):
+    """Running resistance R [N] at ``speed`` [m/s] ≥ 0: ``a + b·v + c·(v + Δv)²``."""
+    w = speed + headwind
+    return a + b * speed + c * w * w

@@ -1,0 +1,220 @@
+"""The response object of a simulation: named arrays, metrics, tables and plots.
+
+Sign convention everywhere: vehicle 1 is the front; couplings are numbered 1 … n − 1 from the
+front (coupling j joins vehicles j and j + 1); a positive coupling force or deflection is
+compression (buffers), a negative one tension (draw gear). Tension peaks are reported as
+magnitudes.
+"""
+
+from __future__ import annotations
+
+import platform
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
+
+import numpy as np
+
+from brakewave.metrics import Metrics
+from brakewave.scenario import Scenario
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["Result", "SolverStats"]
+
+
+@dataclass(frozen=True)
+class SolverStats:
+    """Cost of the integration."""
+
+    accepted_steps: int
+    rejected_steps: int
+    rhs_evaluations: int
+    wall_time: float
+    status: str
+
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """Time series and metrics of one run (SI units).
+
+    Attributes
+    ----------
+    time : ndarray, shape (nt,)
+        Output times [s].
+    position, speed, acceleration : ndarray, shape (nt, n)
+        Distance covered [m], speed [m/s] and acceleration [m/s²] of each vehicle.
+    brake_cylinder_pressure, brake_force : ndarray, shape (nt, n)
+        Relative cylinder pressure [Pa] and retarding brake force (magnitude) [N].
+    coupling_force, coupling_deflection : ndarray, shape (nt, n − 1)
+        Force [N] and deflection [m] of each coupling, positive in compression.
+    metrics : Metrics
+        Stopping distance and time, peaks, braking phases, energy audit.
+    """
+
+    scenario: Scenario
+    engine: str
+    tolerance: float
+    time: np.ndarray
+    position: np.ndarray
+    speed: np.ndarray
+    acceleration: np.ndarray
+    brake_cylinder_pressure: np.ndarray
+    brake_force: np.ndarray
+    coupling_force: np.ndarray
+    coupling_deflection: np.ndarray
+    metrics: Metrics
+    stats: SolverStats
+    provenance: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def n_vehicles(self) -> int:
+        """Number of vehicles."""
+        return self.speed.shape[1]
+
+    @property
+    def n_couplings(self) -> int:
+        """Number of couplings."""
+        return self.coupling_force.shape[1]
+
+    def summary(self) -> dict[str, Any]:
+        """Key figures as a JSON-serialisable dict (SI units; couplings numbered from 1)."""
+        m = self.metrics
+        summary: dict[str, Any] = {
+            "scenario": self.scenario.name,
+            "stopped": bool(m.stopped),
+            "stopping_distance": _num(m.stopping_distance),
+            "stopping_time": _num(m.stopping_time),
+            "max_compression": None,
+            "max_compression_coupling": None,
+            "max_compression_time": None,
+            "max_tension": None,
+            "max_tension_coupling": None,
+            "max_tension_time": None,
+            "all_forces_equal_time": _num(m.all_forces_equal_time),
+            "max_deceleration": _num(float(np.max(m.max_deceleration))),
+            "energy_residual": _num(m.energy["residual"]),
+            "energy": {k: _num(v) for k, v in m.energy.items()},
+            "steps": self.stats.accepted_steps,
+            "rejected_steps": self.stats.rejected_steps,
+            "rhs_evaluations": self.stats.rhs_evaluations,
+            "wall_time": self.stats.wall_time,
+            "provenance": self.provenance,
+        }
+        if self.n_couplings:
+            jc = int(np.argmax(m.max_compression))
+            jt = int(np.argmax(m.max_tension))
+            summary |= {
+                "max_compression": float(m.max_compression[jc]),
+                "max_compression_coupling": jc + 1,
+                "max_compression_time": float(m.max_compression_time[jc]),
+                "max_tension": float(m.max_tension[jt]),
+                "max_tension_coupling": jt + 1,
+                "max_tension_time": float(m.max_tension_time[jt]),
+            }
+        return summary
+
+    def peaks_dataframe(self) -> pd.DataFrame:
+        """Peak compression and tension of every coupling with their times."""
+        import pandas as pd
+
+        m = self.metrics
+        return pd.DataFrame(
+            {
+                "coupling": np.arange(1, self.n_couplings + 1),
+                "max_compression": m.max_compression,
+                "max_compression_time": m.max_compression_time,
+                "max_tension": m.max_tension,
+                "max_tension_time": m.max_tension_time,
+            }
+        )
+
+    def to_dataframe(self, table: Literal["vehicles", "couplings"] = "vehicles") -> pd.DataFrame:
+        """Tidy table: one row per output time and vehicle (or coupling)."""
+        import pandas as pd
+
+        nt = self.time.size
+        if table == "vehicles":
+            columns = {
+                "position": self.position,
+                "speed": self.speed,
+                "acceleration": self.acceleration,
+                "brake_cylinder_pressure": self.brake_cylinder_pressure,
+                "brake_force": self.brake_force,
+            }
+            label, count = "vehicle", self.n_vehicles
+        elif table == "couplings":
+            columns = {
+                "coupling_force": self.coupling_force,
+                "coupling_deflection": self.coupling_deflection,
+            }
+            label, count = "coupling", self.n_couplings
+        else:
+            raise ValueError(f"unknown table {table!r}; valid: 'vehicles', 'couplings'")
+        data = {
+            "time": np.repeat(self.time, count),
+            label: np.tile(np.arange(1, count + 1), nt),
+        }
+        data |= {name: values.reshape(-1) for name, values in columns.items()}
+        return pd.DataFrame(data)
+
+    def save(self, directory: str | Path) -> list[Path]:
+        """Write tables, ``summary.json`` and figures into ``directory``; returns the paths."""
+        from brakewave.io.results_files import write_run_outputs
+        from brakewave.plotting import save_run_figures
+
+        paths = write_run_outputs(self, directory)
+        return paths + save_run_figures(self, directory)
+
+    def plot_coupling_forces(self, ax=None, couplings=None):
+        """Force in every coupling against time (see :mod:`brakewave.plotting`)."""
+        from brakewave.plotting import plot_coupling_forces
+
+        return plot_coupling_forces(self, ax=ax, couplings=couplings)
+
+    def plot_peak_forces(self, ax=None):
+        """Peak compression and tension along the train."""
+        from brakewave.plotting import plot_peak_forces
+
+        return plot_peak_forces(self, ax=ax)
+
+    def plot_speed(self, ax=None):
+        """Speed of every vehicle against time."""
+        from brakewave.plotting import plot_speed
+
+        return plot_speed(self, ax=ax)
+
+    def plot_brake_cylinder_pressure(self, ax=None):
+        """Brake cylinder pressure of every vehicle against time."""
+        from brakewave.plotting import plot_brake_cylinder_pressure
+
+        return plot_brake_cylinder_pressure(self, ax=ax)
+
+
+def _num(value: float) -> float | None:
+    """A float for JSON (None for NaN)."""
+    value = float(value)
+    return None if np.isnan(value) else value
+
+
+def provenance(scenario: Scenario, engine: str, tolerance: float) -> dict[str, Any]:
+    """What produced a run: package and library versions, engine, tolerance, seed and the
+    resolved scenario with every default."""
+    import numba
+    import scipy
+
+    from brakewave import __version__
+
+    return {
+        "package": "brakewave",
+        "version": __version__,
+        "engine": engine,
+        "tolerance": tolerance,
+        "seed": scenario.seed,
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+        "scipy": scipy.__version__,
+        "scenario": scenario.model_dump(mode="json"),
+    }

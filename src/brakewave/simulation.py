@@ -1,0 +1,129 @@
+"""``simulate(scenario) -> Result``: assemble, integrate, post-process. Each step is a named
+function; the physics lives in :mod:`brakewave.physics`, the numerics in the engines."""
+
+from __future__ import annotations
+
+import time as _time
+
+import numpy as np
+
+from brakewave.assembly import Problem, assemble
+from brakewave.engines import RawSolution, get_engine
+from brakewave.engines.common import STATUS
+from brakewave.errors import IntegrationError, ScenarioError
+from brakewave.metrics import compute_metrics
+from brakewave.physics.motion import evaluate_samples
+from brakewave.results import Result, SolverStats, provenance
+from brakewave.scenario import Scenario
+
+__all__ = ["simulate"]
+
+
+def simulate(
+    scenario: Scenario, engine: str | None = None, tolerance: float | None = None
+) -> Result:
+    """Simulate one scenario.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A validated scenario (:func:`brakewave.load_scenario`).
+    engine : {"fast", "scipy"}, optional
+        Integration engine; default the scenario's ``solver.engine``.
+    tolerance : float, optional
+        Relative tolerance [-]; default the scenario's ``solver.tolerance``.
+
+    Returns
+    -------
+    Result
+        Time series, metrics and provenance.
+
+    Raises
+    ------
+    IntegrationError
+        If the integration fails (non-finite state, step-size collapse, step limit).
+    """
+    name = engine or scenario.solver.engine
+    try:
+        run = get_engine(name)
+    except ValueError as exc:
+        raise ScenarioError(str(exc), field="engine", value=name) from None
+    if tolerance is not None and not 1e-12 < tolerance <= 1e-2:
+        raise ScenarioError(
+            "tolerance out of range", field="tolerance", value=tolerance, valid="1e-12 … 1e-2"
+        )
+    problem = assemble(scenario, tolerance)
+    start = _time.perf_counter()
+    raw = run(problem)
+    wall = _time.perf_counter() - start
+    _check(raw, problem)
+    return _build_result(scenario, problem, raw, name, wall)
+
+
+def _check(raw: RawSolution, problem: Problem) -> None:
+    """Raise IntegrationError for a failed run, naming the time, the place and the state."""
+    if raw.status < 2:
+        return
+    n = problem.n
+    last = raw.y[-1]
+    state = {
+        "speed": last[n : 2 * n].tolist(),
+        "coupling_deflection": last[1:n].tolist(),
+    }
+    raise IntegrationError(
+        STATUS[raw.status], time=raw.failure_time, location=_component_name(raw.failure_component, n),
+        state=state,
+    )
+
+
+def _component_name(index: int, n: int) -> str:
+    """Which vehicle or coupling a state component belongs to."""
+    if index < 0:
+        return ""
+    if index == 0:
+        return "vehicle 1 (position)"
+    if index < n:
+        return f"coupling {index} (deflection)"
+    if index < 2 * n:
+        return f"vehicle {index - n + 1} (speed)"
+    if index < 3 * n - 1:
+        return f"coupling {index - 2 * n + 1} (hysteresis state)"
+    return "work integrals"
+
+
+def _build_result(
+    scenario: Scenario, problem: Problem, raw: RawSolution, engine: str, wall: float
+) -> Result:
+    n = problem.n
+    acceleration, coupling, brake, pressure, _ = evaluate_samples(
+        raw.t, raw.y, raw.stuck.astype(np.int64), raw.direction, n, problem.veh, problem.fill_t,
+        problem.fill_f, problem.fill_n, problem.cpl, problem.profile_x, problem.profile_g,
+    )
+    deflection = raw.y[:, 1:n]
+    position = raw.y[:, :1] + np.concatenate(
+        [np.zeros((raw.t.size, 1)), np.cumsum(deflection, axis=1)], axis=1
+    )
+    metrics = compute_metrics(problem, raw, acceleration, scenario.brake_command.time)
+    stats = SolverStats(
+        accepted_steps=raw.accepted_steps,
+        rejected_steps=raw.rejected_steps,
+        rhs_evaluations=raw.rhs_evaluations,
+        wall_time=wall,
+        status=STATUS[raw.status],
+    )
+    return Result(
+        scenario=scenario,
+        engine=engine,
+        tolerance=problem.rtol,
+        time=raw.t,
+        position=position,
+        speed=raw.y[:, n : 2 * n],
+        acceleration=acceleration,
+        brake_cylinder_pressure=pressure,
+        brake_force=brake,
+        coupling_force=coupling,
+        coupling_deflection=deflection,
+        metrics=metrics,
+        stats=stats,
+        provenance=provenance(scenario, engine, problem.rtol),
+    )
