@@ -1,0 +1,279 @@
+"""From pydantic validation errors to :class:`~brakewave.errors.ScenarioError`.
+
+A component is validated from a raw table read from a file. When pydantic rejects it, the
+first error is translated into one message that names the file, the field as the user wrote
+it (``vehicles.heavy-coach.brake.pad_friction``, ``train[2].mass``), the value as written
+(``"-30 t"``, not the converted SI float) and the valid range with its unit, read from the
+field's constraints and its :class:`~brakewave.units.QuantityType` (``"> 0 kg and ≤ 1e+06 kg"``).
+
+Indices in field names count from 1, as the vehicles of a train do.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, TypeVar, get_args, get_origin
+
+import annotated_types as at
+from pydantic import BaseModel, ValidationError
+from pydantic.fields import FieldInfo
+
+from brakewave.errors import ScenarioError
+from brakewave.units import QuantityType, si_unit_label
+
+__all__ = [
+    "Origin",
+    "check_keys",
+    "did_you_mean",
+    "join_path",
+    "valid_range",
+    "validate",
+]
+
+Path = tuple[str | int, ...]
+M = TypeVar("M", bound=BaseModel)
+_MISSING = object()
+_RANGE_ERRORS = {"greater_than", "greater_than_equal", "less_than", "less_than_equal"}
+
+
+@dataclass(frozen=True)
+class Origin:
+    """Where a table was written: the file and the table's field path in it.
+
+    Attributes
+    ----------
+    file : str
+        The file, as shown in messages (``"<brakewave>/library/vehicles.toml"`` for packaged
+        files).
+    prefix : str
+        Field path of the table in the file, e.g. ``"vehicles.heavy-coach"``, ``"train[2]"``;
+        ``""`` for the top level.
+    """
+
+    file: str
+    prefix: str = ""
+
+    def field(self, parts: Sequence[str | int] = ()) -> str:
+        """The field path of ``parts`` inside this table."""
+        return join_path(self.prefix, parts)
+
+
+def join_path(prefix: str, parts: Iterable[str | int]) -> str:
+    """Join a table prefix and the parts of a path below it (indices count from 1)."""
+    text = prefix
+    for part in parts:
+        if isinstance(part, int):
+            text += f"[{part + 1}]"
+        else:
+            text = f"{text}.{part}" if text else part
+    return text
+
+
+def did_you_mean(word: object, choices: Iterable[str]) -> str:
+    """``"; did you mean 'x'?"`` for the closest choice, or ``""`` when none is close."""
+    choices = list(choices)
+    matches = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
+    matches += [c for c in choices if str(word) and str(word) in c]  # a shortened name
+    return f"; did you mean {matches[0]!r}?" if matches else ""
+
+
+def check_keys(table: Mapping[str, Any], allowed: Iterable[str], origin: Origin) -> None:
+    """Raise a :class:`ScenarioError` for the first key of ``table`` not in ``allowed``."""
+    allowed = list(allowed)
+    for key in table:
+        if key not in allowed:
+            raise ScenarioError(
+                f"unknown key {key!r}{did_you_mean(key, allowed)}",
+                file=origin.file,
+                field=origin.field([key]),
+                value=table[key],
+                valid="one of the keys " + ", ".join(repr(k) for k in sorted(allowed)),
+            )
+
+
+def validate(
+    model: type[M],
+    data: Mapping[str, Any],
+    origin: Origin,
+    origins: Mapping[tuple[str, ...], Origin] | None = None,
+    extra_keys: Sequence[str] = (),
+    reserved: Sequence[str] = (),
+) -> M:
+    """Validate ``data`` as a ``model``, translating the first error into a ScenarioError.
+
+    Parameters
+    ----------
+    model : type
+        The pydantic model.
+    data : mapping
+        The raw table, values as written in the file.
+    origin : Origin
+        The table being validated; errors that no entry of ``origins`` claims point here.
+    origins : mapping, optional
+        Where each leaf of ``data`` was written, by its path (inherited tables mix files).
+    extra_keys : sequence of str
+        Keys the file format adds at the top level of the table (``extends``), offered in the
+        "did you mean" of an unknown key.
+    reserved : sequence of str
+        Top-level keys of the model that the file format sets itself (``name``), left out of
+        the keys offered for an unknown key.
+    """
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors()
+        # An unknown key is most often a misspelt one, whose absence gives the other errors.
+        error = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+        top_keys = [k for k in model.model_fields if k not in reserved] + list(extra_keys)
+        raise _translate(model, data, error, origin, origins or {}, top_keys) from None
+
+
+def _translate(
+    model: type[BaseModel],
+    data: Mapping[str, Any],
+    error: Mapping[str, Any],
+    origin: Origin,
+    origins: Mapping[tuple[str, ...], Origin],
+    top_keys: Sequence[str],
+) -> ScenarioError:
+    """Build the ScenarioError of one pydantic error (see :func:`validate`)."""
+    parts, info, parent = _walk(model, tuple(error["loc"]))
+    where = _origin_of(parts, origins, origin)
+    value = _lookup(data, parts)
+    value = None if value is _MISSING or isinstance(value, dict) else value
+    kind = error["type"]
+    if kind == "extra_forbidden":
+        allowed = list(parent.model_fields) if parent is not None else []
+        if len(parts) == 1:
+            allowed = list(top_keys)
+        key = parts[-1]
+        message = f"unknown key {key!r}{did_you_mean(key, allowed)}"
+        valid = "one of the keys " + ", ".join(repr(k) for k in sorted(allowed))
+    elif kind == "missing":
+        message, valid = "missing required key", _describe(info)
+    elif kind in _RANGE_ERRORS:
+        message, valid = "value out of range", _describe(info)
+    else:
+        message = str(error["msg"]).removeprefix("Value error, ")
+        valid = None if kind == "value_error" and value is None else _describe(info)
+    return ScenarioError(
+        message, file=where.file, field=where.field(parts), value=value, valid=valid
+    )
+
+
+def _walk(
+    model: type[BaseModel], loc: Path
+) -> tuple[Path, FieldInfo | None, type[BaseModel] | None]:
+    """Follow a pydantic error location through the model classes.
+
+    Returns the path as the user wrote it (discriminator tags dropped), the field's info and
+    the model holding the last part (``None`` where the location leaves the models).
+    """
+    parts: list[str | int] = []
+    info: FieldInfo | None = None
+    holder: type[BaseModel] | None = None
+    candidates: list[type[BaseModel]] = [model]
+    for segment in loc:
+        if isinstance(segment, int):
+            parts.append(segment)
+            continue
+        tagged = _by_tag(candidates, info, segment)
+        if tagged is not None:
+            candidates = [tagged]
+            continue
+        holder = candidates[0] if len(candidates) == 1 else None
+        info = holder.model_fields.get(segment) if holder is not None else None
+        candidates = _models_in(info.annotation) if info is not None else []
+        parts.append(segment)
+    return tuple(parts), info, holder
+
+
+def _by_tag(
+    candidates: list[type[BaseModel]], info: FieldInfo | None, segment: str
+) -> type[BaseModel] | None:
+    """The member of a discriminated union whose tag is ``segment``, if any."""
+    if len(candidates) < 2 or info is None or not isinstance(info.discriminator, str):
+        return None
+    for candidate in candidates:
+        tag_field = candidate.model_fields.get(info.discriminator)
+        if tag_field is not None and tag_field.default == segment:
+            return candidate
+    return None
+
+
+def _models_in(annotation: Any) -> list[type[BaseModel]]:
+    """The pydantic models inside a type annotation (through unions, optionals, tuples)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    return [model for arg in get_args(annotation) for model in _models_in(arg)]
+
+
+def _origin_of(parts: Path, origins: Mapping[tuple[str, ...], Origin], default: Origin) -> Origin:
+    """The origin of the deepest written leaf on ``parts`` (``default`` if none)."""
+    keys = tuple(p for p in parts if isinstance(p, str))
+    for length in range(len(keys), 0, -1):
+        if keys[:length] in origins:
+            return origins[keys[:length]]
+    return default
+
+
+def _lookup(data: Any, parts: Path) -> Any:
+    """The raw value at ``parts`` in ``data``, or ``_MISSING``."""
+    for part in parts:
+        in_list = isinstance(part, int) and isinstance(data, list) and part < len(data)
+        in_table = isinstance(part, str) and isinstance(data, dict) and part in data
+        if not (in_list or in_table):
+            return _MISSING
+        data = data[part]
+    return data
+
+
+def _describe(info: FieldInfo | None) -> str | None:
+    """The valid values of a field in words, e.g. ``"> 0 kg and ≤ 1e+06 kg"``."""
+    if info is None:
+        return None
+    annotation = info.annotation
+    if get_origin(annotation) is Literal:
+        return "one of " + ", ".join(repr(arg) for arg in get_args(annotation))
+    if annotation is bool:
+        return "true or false"
+    units = [m.unit for m in info.metadata if isinstance(m, QuantityType)]
+    bounds = valid_range(info.metadata, units[0] if units else "")
+    if annotation is int:
+        return "an integer" + (f" {bounds}" if bounds else "")
+    if units:
+        return bounds or f"a quantity in {si_unit_label(units[0])}"
+    if annotation is float:
+        return bounds or "a number"
+    if annotation is str:
+        return "a string"
+    tags = _tags(info)
+    return f"a table with {info.discriminator} = one of {tags}" if tags else None
+
+
+def _tags(info: FieldInfo) -> str:
+    """The tags of a discriminated-union field, e.g. ``"'none', 'davis', 'specific'"``."""
+    if not isinstance(info.discriminator, str):
+        return ""
+    tags = [m.model_fields[info.discriminator].default for m in _models_in(info.annotation)]
+    return ", ".join(repr(tag) for tag in tags)
+
+
+def valid_range(metadata: Iterable[object], unit: str) -> str:
+    """The bounds in ``metadata`` (annotated-types constraints) in words, with the unit.
+
+    >>> valid_range([at.Ge(ge=0.0), at.Le(le=1.0)], "")
+    '0 … 1'
+    >>> valid_range([at.Gt(gt=0.0), at.Le(le=1.0e6)], "kg")
+    '> 0 kg and ≤ 1e+06 kg'
+    """
+    suffix = f" {unit}" if unit else ""
+    lower = [(">", m.gt) for m in metadata if isinstance(m, at.Gt)]
+    lower += [("≥", m.ge) for m in metadata if isinstance(m, at.Ge)]
+    upper = [("<", m.lt) for m in metadata if isinstance(m, at.Lt)]
+    upper += [("≤", m.le) for m in metadata if isinstance(m, at.Le)]
+    if len(lower) == 1 and len(upper) == 1 and lower[0][0] == "≥" and upper[0][0] == "≤":
+        return f"{lower[0][1]:g} … {upper[0][1]:g}{suffix}"
+    return " and ".join(f"{op} {bound:g}{suffix}" for op, bound in lower + upper)
