@@ -117,18 +117,9 @@ class Result:
 
     def peaks_dataframe(self) -> pd.DataFrame:
         """Peak compression and tension of every coupling with their times."""
-        import pandas as pd
+        from brakewave.io.results_files import peaks_frame
 
-        m = self.metrics
-        return pd.DataFrame(
-            {
-                "coupling": np.arange(1, self.n_couplings + 1),
-                "max_compression": m.max_compression,
-                "max_compression_time": m.max_compression_time,
-                "max_tension": m.max_tension,
-                "max_tension_time": m.max_tension_time,
-            }
-        )
+        return peaks_frame(self)
 
     def to_dataframe(self, table: Literal["vehicles", "couplings"] = "vehicles") -> pd.DataFrame:
         """Tidy table: one row per output time and vehicle (or coupling)."""
@@ -160,12 +151,13 @@ class Result:
         return pd.DataFrame(data)
 
     def save(self, directory: str | Path) -> list[Path]:
-        """Write tables, ``summary.json`` and figures into ``directory``; returns the paths."""
-        from brakewave.io.results_files import write_run_outputs
-        from brakewave.plotting import save_run_figures
+        """Write tables, ``summary.json`` and figures into ``directory``; returns the paths.
+        Everything is rendered in memory first, then each file is written atomically."""
+        from brakewave.io.results_files import render_run_outputs, write_payloads
+        from brakewave.plotting import render_run_figures
 
-        paths = write_run_outputs(self, directory)
-        return paths + save_run_figures(self, directory)
+        payloads = render_run_outputs(self) | render_run_figures(self)
+        return write_payloads(directory, payloads)
 
     def plot_coupling_forces(self, ax=None, couplings=None):
         """Force in every coupling against time (see :mod:`brakewave.plotting`)."""

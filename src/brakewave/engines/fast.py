@@ -29,11 +29,14 @@ from brakewave.numerics.dopri import (
     error_norm,
     next_step_factor,
 )
+from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import evaluate_forces, holding_margin, train_rhs
 
 __all__ = ["run"]
 
 _BISECTIONS = 60
+_PEAK_BISECTIONS = 20
+"""Enough for a peak: near an extremum the force error is quadratic in the time error."""
 
 
 @njit(cache=True)
@@ -115,6 +118,35 @@ def _first_release(t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n, cpl, profi
         if hi < theta:
             first, theta = i, hi
     return first, theta
+
+
+@njit(cache=True)
+def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, max_c, max_c_t, max_t, max_t_t):
+    """Peaks between the ends of a step: where a coupling's deflection rate changes sign
+    within the step, its deflection is extreme; locate that instant on the dense output and
+    take the force there (the loading curve's extreme, ḋ = 0)."""
+    for j in range(n - 1):
+        r0 = y[n + j + 1] - y[n + j]
+        r1 = y_end[n + j + 1] - y_end[n + j]
+        if r0 * r1 >= 0.0:
+            continue
+        lo, hi = 0.0, theta_end
+        for _ in range(_PEAK_BISECTIONS):
+            mid = 0.5 * (lo + hi)
+            rate = dense_eval(coef, mid, n + j + 1) - dense_eval(coef, mid, n + j)
+            if rate * r0 > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        force = coupling_force(dense_eval(coef, lo, 1 + j), 0.0, dense_eval(coef, lo, 2 * n + j),
+                               cpl, j)
+        when = t + lo * h
+        if force > max_c[j]:
+            max_c[j] = force
+            max_c_t[j] = when
+        if -force > max_t[j]:
+            max_t[j] = -force
+            max_t_t[j] = when
 
 
 @njit(cache=True)
@@ -233,6 +265,12 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
             freed = -1
         event = first >= 0 or freed >= 0
         t_new = t + theta * h if event else t + h
+        if event:
+            for i in range(m):
+                ym[i] = dense_eval(coef, theta, i)
+            _interior_peaks(t, h, theta, y, ym, coef, n, cpl, max_c, max_c_t, max_t, max_t_t)
+        else:
+            _interior_peaks(t, h, 1.0, y, y1, coef, n, cpl, max_c, max_c_t, max_t, max_t_t)
         while n_out_needed(next_out, t_new):
             if n_out >= out_t.shape[0]:
                 out_t = _grow(out_t, 1, out_t)
@@ -255,8 +293,7 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
             h *= next_step_factor(en, previous_err, True)
             previous_err = max(en, 1e-4)
         else:
-            for i in range(m):
-                y[i] = dense_eval(coef, theta, i)
+            y[:] = ym
             if first >= 0:
                 y[n + first] = 0.0
                 stuck[first] = 1

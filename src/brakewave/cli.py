@@ -1,0 +1,387 @@
+"""The ``brakewave`` command.
+
+::
+
+    brakewave run [SCENARIO] [-o DIR] [--engine fast|scipy] [--tolerance X]
+    brakewave compare A B ... [-o DIR]
+    brakewave cases
+    brakewave --version
+
+A user mistake (bad scenario, missing file, bad option value) prints one line
+``error: <message>`` to stderr and exits with code 2, before any output is created; a numerical
+failure prints ``error: ...`` and exits with code 1. Heavy modules (the simulator, pandas,
+matplotlib) are imported inside the commands so that ``brakewave --help`` starts fast.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.table import Table
+from typer.core import TyperGroup
+
+try:  # typer >= 0.24 vendors click; its errors derive from TyperException
+    from typer import TyperException as _CliError
+except ImportError:  # pragma: no cover - older typer on top of click
+    from click import ClickException as _CliError
+
+if TYPE_CHECKING:
+    from collections.abc import Callable, Sequence
+
+__all__ = ["app", "main"]
+
+DEFAULT_CASE = "coaches-10x30t"
+OUTPUT_ROOT = Path("brakewave-output")
+USER_ERROR_EXIT_CODE = 2
+FAILURE_EXIT_CODE = 1
+
+
+class UserError(_CliError):
+    """A mistake in the user's input: exit code 2."""
+
+    exit_code = USER_ERROR_EXIT_CODE
+
+
+class RunFailure(_CliError):
+    """The run itself failed (integration, writing the outputs): exit code 1."""
+
+    exit_code = FAILURE_EXIT_CODE
+
+
+class _OneLineErrors(TyperGroup):
+    """Print every click error (usage or ours) as a single ``error: <message>`` line."""
+
+    def main(self, *args: Any, standalone_mode: bool = True, **kwargs: Any) -> Any:
+        try:
+            code = super().main(*args, standalone_mode=False, **kwargs)
+        except _CliError as error:
+            _report(error)
+            code = error.exit_code
+        except typer.Abort:
+            typer.echo("error: aborted", err=True)
+            code = FAILURE_EXIT_CODE
+        code = code if isinstance(code, int) else 0
+        if standalone_mode:
+            sys.exit(code)
+        return code
+
+
+def _report(error: Exception) -> None:
+    """Print ``error`` as one ``error: <message>`` line on stderr (help was already shown for a
+    bare command)."""
+    if type(error).__name__ == "NoArgsIsHelpError":
+        return
+    message = error.format_message().replace("Value error, ", "")
+    typer.echo(f"error: {' '.join(message.split())}", err=True)
+
+
+app = typer.Typer(
+    cls=_OneLineErrors,
+    help="Longitudinal dynamics of trains during braking: coupling forces, speeds, stopping.",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+)
+stdout = Console()
+stderr = Console(stderr=True)
+
+
+class Engine(StrEnum):
+    """Integration engines."""
+
+    fast = "fast"
+    scipy = "scipy"
+
+
+def _version() -> str:
+    """The package version: ``brakewave.__version__``, else the installed distribution's."""
+    import brakewave
+
+    version = getattr(brakewave, "__version__", None)
+    if version is None:
+        from importlib.metadata import PackageNotFoundError
+        from importlib.metadata import version as installed
+
+        try:
+            version = installed("brakewave")
+        except PackageNotFoundError:
+            version = "unknown"
+    return str(version)
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"brakewave {_version()}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_print_version, is_eager=True, help="Show the version and exit."
+        ),
+    ] = False,
+) -> None:
+    """Simulate trains braking: in-train coupling forces, speeds and stopping distances."""
+
+
+EngineOption = Annotated[
+    Engine | None,
+    typer.Option("--engine", help="Integration engine (default: the scenario's)."),
+]
+ToleranceOption = Annotated[
+    float | None,
+    typer.Option(
+        "--tolerance",
+        callback=lambda value: _positive(value),
+        help="Relative tolerance of the step control (default: the scenario's).",
+    ),
+]
+
+
+def _positive(value: float | None) -> float | None:
+    """Option callback: reject a tolerance that is not > 0."""
+    if value is not None and not value > 0.0:
+        raise typer.BadParameter(f"{value:g} is not > 0")
+    return value
+
+
+def _load(name_or_path: str) -> Any:
+    """Load a packaged case or a scenario file; user mistakes become :class:`UserError`."""
+    import brakewave
+    from brakewave.errors import ScenarioError
+
+    try:
+        return brakewave.load_scenario(name_or_path)
+    except ScenarioError as error:
+        raise UserError(str(error)) from error
+    except OSError as error:
+        raise UserError(f"{name_or_path}: {error.strerror or error}") from error
+
+
+def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> Any:
+    """Simulate with a status line on stderr; map errors to exit codes."""
+    import brakewave
+    from brakewave.errors import IntegrationError, ScenarioError
+
+    try:
+        with stderr.status(f"Simulating {scenario.name} …"):
+            return brakewave.simulate(
+                scenario, engine=engine.value if engine else None, tolerance=tolerance
+            )
+    except ScenarioError as error:
+        raise UserError(str(error)) from error
+    except IntegrationError as error:
+        raise RunFailure(str(error)) from error
+
+
+def _safe_name(name: str) -> str:
+    """``name`` usable as one directory name (anything but letters, digits, ``._-`` → ``_``)."""
+    return re.sub(r"[^A-Za-z0-9._-]", "_", name).strip(".") or "scenario"
+
+
+def _check_output(directory: Path) -> None:
+    """Fail (exit 2) early if ``directory`` exists and is not a directory."""
+    if directory.exists() and not directory.is_dir():
+        raise UserError(f"{directory}: output path exists and is not a directory")
+
+
+def _write(directory: Path, payloads: dict[str, bytes]) -> list[Path]:
+    """Write every prepared file into ``directory``; OS failures exit with code 1."""
+    from brakewave.io.results_files import write_payloads
+
+    try:
+        return write_payloads(directory, payloads)
+    except OSError as error:
+        raise RunFailure(f"cannot write {directory}: {error.strerror or error}") from error
+
+
+def _number(value: Any, spec: str, scale: float = 1.0) -> str:
+    """``value / scale`` formatted with ``spec``; "n/a" when missing (None)."""
+    if value is None:
+        return "n/a"
+    return format(value if scale == 1.0 else value / scale, spec)
+
+
+def _kilonewton(value: Any) -> str:
+    """A force [N] shown in kN."""
+    return _number(value, ",.1f", 1.0e3)
+
+
+def _summary_table(result: Any) -> Table:
+    """The headline numbers of one run."""
+    s = result.summary()
+    table = Table(title=f"brakewave run: {escape(result.scenario.name)}")
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    table.add_column("unit")
+    rows = [
+        ("stopping distance", _number(s["stopping_distance"], ",.1f"), "m"),
+        ("stopping time", _number(s["stopping_time"], ".2f"), "s"),
+        (
+            "max compression",
+            _kilonewton(s["max_compression"]),
+            f"kN (coupling {s['max_compression_coupling']})",
+        ),
+        (
+            "max tension",
+            _kilonewton(s["max_tension"]),
+            f"kN (coupling {s['max_tension_coupling']})",
+        ),
+        ("energy residual", _number(s["energy_residual"], ".2e"), "-"),
+        ("steps", _number(s["steps"], ","), "-"),
+        ("wall time", _number(result.stats.wall_time, ".3f"), "s"),
+    ]
+    for row in rows:
+        table.add_row(*row)
+    table.caption = f"engine {result.engine}, tolerance {result.tolerance:g}"
+    return table
+
+
+def _print_written(paths: Sequence[Path], directory: Path) -> None:
+    stdout.print(f"wrote {len(paths)} files to {directory}{os.sep}", markup=False)
+    for path in paths:
+        stdout.print(f"  {path.name}", markup=False, highlight=False)
+
+
+@app.command()
+def run(
+    scenario: Annotated[
+        str, typer.Argument(help="Packaged case name or scenario file (.toml).")
+    ] = DEFAULT_CASE,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Output directory [default: brakewave-output/NAME]."),
+    ] = None,
+    engine: EngineOption = None,
+    tolerance: ToleranceOption = None,
+) -> None:
+    """Simulate one scenario: summary table, CSV/Parquet tables, summary.json and figures."""
+    loaded = _load(scenario)
+    directory = output if output is not None else OUTPUT_ROOT / _safe_name(loaded.name)
+    _check_output(directory)
+    result = _simulate(loaded, engine, tolerance)
+    payloads = _render(result)
+    stdout.print(_summary_table(result))
+    _print_written(_write(directory, payloads), directory)
+
+
+def _render(result: Any) -> dict[str, bytes]:
+    """Every output file of one run, in memory."""
+    from brakewave.io.results_files import render_run_outputs
+
+    payloads = render_run_outputs(result)
+    payloads.update(_figures(lambda p: p.render_run_figures(result)))
+    return payloads
+
+
+def _figures(render: Callable[[Any], Any]) -> Any:
+    """Call ``render(plotting module)`` with matplotlib on the Agg backend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from brakewave import plotting
+
+    return render(plotting)
+
+
+def _labels(scenarios: Sequence[Any]) -> list[str]:
+    """Scenario names, made unique with ``#k`` suffixes when repeated."""
+    labels: list[str] = []
+    for scenario in scenarios:
+        label, k = scenario.name, 2
+        while label in labels:
+            label, k = f"{scenario.name}#{k}", k + 1
+        labels.append(label)
+    return labels
+
+
+def _peaks_table(results: Sequence[Any], labels: Sequence[str]) -> Table:
+    """Peak compression and tension (and their couplings) per scenario."""
+    table = Table(
+        title="Peak coupling forces", caption="magnitudes; couplings numbered from the front"
+    )
+    for name in (
+        "scenario",
+        "max\ncompression\n[kN]",
+        "coupling",
+        "max\ntension\n[kN]",
+        "coupling",
+        "stopping\ndistance\n[m]",
+    ):
+        if name == "scenario":
+            table.add_column(name, no_wrap=True)
+        else:
+            table.add_column(escape(name), justify="right")
+    for result, label in zip(results, labels, strict=True):
+        s = result.summary()
+        table.add_row(
+            escape(label),
+            _kilonewton(s["max_compression"]),
+            str(s["max_compression_coupling"]),
+            _kilonewton(s["max_tension"]),
+            str(s["max_tension_coupling"]),
+            _number(s["stopping_distance"], ",.1f"),
+        )
+    return table
+
+
+@app.command()
+def compare(
+    scenarios: Annotated[
+        list[str], typer.Argument(help="Two or more packaged case names or scenario files.")
+    ],
+    output: Annotated[
+        Path,
+        typer.Option("-o", "--output", help="Output directory."),
+    ] = OUTPUT_ROOT / "comparison",
+    engine: EngineOption = None,
+    tolerance: ToleranceOption = None,
+) -> None:
+    """Simulate several scenarios and compare their peak coupling forces along the train."""
+    from brakewave.io.results_files import render_comparison
+
+    if len(scenarios) < 2:
+        raise UserError("compare needs at least two scenarios")
+    loaded = [_load(name) for name in scenarios]
+    _check_output(output)
+    results = [_simulate(s, engine, tolerance) for s in loaded]
+    labels = _labels(loaded)
+    payloads = render_comparison(results, labels)
+    payloads["comparison_peaks.png"] = _figures(
+        lambda p: p.render_comparison_figure(results, labels)
+    )
+    stdout.print(_peaks_table(results, labels))
+    _print_written(_write(output, payloads), output)
+
+
+@app.command()
+def cases() -> None:
+    """List the packaged cases."""
+    from brakewave.io import list_cases
+
+    table = Table(title="Packaged cases")
+    table.add_column("name", style="bold")
+    table.add_column("description")
+    for name, description in list_cases():
+        table.add_row(escape(name), escape(description))
+    stdout.print(table)
+
+
+def main() -> None:
+    """Entry point of the ``brakewave`` console script."""
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,187 @@
+"""The reference engine: scipy's ``solve_ivp`` (RK45) over the same right-hand side.
+
+Standstill is handled with solve_ivp's terminal events: one per vehicle, the speed of a
+moving vehicle (a stop) or the holding margin of a stuck one (a release). At each event the
+integration restarts from the event state with the vehicle's mode switched. Peaks are taken at
+every accepted step (``sol.t``) and at the events. Slower than the fast engine by design: it is
+the yardstick the fast engine is tested against.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from brakewave.engines.common import RawSolution
+from brakewave.physics.coupling import coupling_force
+from brakewave.physics.motion import evaluate_forces, evaluate_samples, holding_margin, train_rhs
+
+__all__ = ["run"]
+
+
+class _Train:
+    """The problem's right-hand side and event functions for solve_ivp."""
+
+    def __init__(self, problem) -> None:
+        self.p = problem
+        n = problem.n
+        self.stuck = np.zeros(n, np.int64)
+        self.direction = np.ones(n)
+        self.dydt = np.zeros((1, problem.y0.size))
+        self.cf = np.zeros(max(n - 1, 1))
+        self.bf = np.zeros(n)
+        self.pf = np.zeros(n)
+        self.gf = np.zeros(n)
+
+    def _args(self):
+        p = self.p
+        return (p.veh, p.fill_t, p.fill_f, p.fill_n, p.cpl, p.profile_x, p.profile_g)
+
+    def rhs(self, t, y):
+        train_rhs(t, y, self.p.n, self.stuck, self.direction, *self._args(), self.dydt, 0,
+                  self.cf, self.bf, self.pf, self.gf)
+        return self.dydt[0].copy()
+
+    def margin(self, t, y, i):
+        evaluate_forces(t, y, self.p.n, *self._args(), self.cf, self.bf, self.pf, self.gf)
+        return holding_margin(i, self.p.n, self.cf, self.bf, self.gf)
+
+    def events(self):
+        n = self.p.n
+        out = []
+        for i in range(n):
+            if self.stuck[i]:
+                def event(t, y, i=i):
+                    return self.margin(t, y, i)[1]
+            else:
+                def event(t, y, i=i, s=self.direction[i]):
+                    return s * y[n + i]
+            event.terminal = True
+            event.direction = -1.0
+            out.append(event)
+        return out
+
+    def forces(self, t, y):
+        """Coupling forces at the columns of ``y`` (shape (m, k)) with the current modes."""
+        k = t.size
+        stuck = np.repeat(self.stuck[None, :], k, axis=0)
+        direction = np.repeat(self.direction[None, :], k, axis=0)
+        return evaluate_samples(t, np.ascontiguousarray(y.T), stuck, direction, self.p.n,
+                                *self._args())[1]
+
+
+def _interior_peaks(sol, n, cpl, peaks) -> None:
+    """Peaks between accepted steps: where a coupling's deflection rate changes sign, locate
+    the instant on the dense output (brentq) and take the force there (ḋ = 0)."""
+    rates = sol.y[n + 1 : 2 * n] - sol.y[n : 2 * n - 1]
+    steps, couplings = np.nonzero(rates[:, :-1].T * rates[:, 1:].T < 0.0)
+    for k, j in zip(steps, couplings, strict=True):
+        def rate(t, j=j):
+            state = sol.sol(t)
+            return state[n + j + 1] - state[n + j]
+
+        when = brentq(rate, sol.t[k], sol.t[k + 1], xtol=1e-12)
+        state = sol.sol(when)
+        force = coupling_force(state[1 + j], 0.0, state[2 * n + j], cpl, j)
+        peaks.update(np.array([when]), np.full((1, n - 1), np.nan), j, force)
+
+
+class _Peaks:
+    def __init__(self, n_c: int) -> None:
+        self.max_c = np.zeros(n_c)
+        self.max_c_t = np.zeros(n_c)
+        self.max_t = np.zeros(n_c)
+        self.max_t_t = np.zeros(n_c)
+
+    def update(self, t, forces, j=None, force=None):
+        if j is not None:  # a single coupling's force at one instant
+            if force > self.max_c[j]:
+                self.max_c[j], self.max_c_t[j] = force, t[0]
+            if -force > self.max_t[j]:
+                self.max_t[j], self.max_t_t[j] = -force, t[0]
+            return
+        if forces.shape[1] == 0:
+            return
+        for values, best, when, sign in ((forces, self.max_c, self.max_c_t, 1.0),
+                                         (-forces, self.max_t, self.max_t_t, -1.0)):
+            k = np.argmax(values, axis=0)
+            top = values[k, np.arange(values.shape[1])]
+            better = top > best
+            best[better] = top[better]
+            when[better] = t[k][better]
+
+
+def _switch_mode(train: _Train, index: int, t: float, y: np.ndarray, stop_time) -> None:
+    """Apply a stop (vehicle moving) or a release (vehicle stuck) event to vehicle ``index``."""
+    n = train.p.n
+    if train.stuck[index]:
+        net, _ = train.margin(t, y, index)
+        train.stuck[index] = 0
+        train.direction[index] = 1.0 if net > 0.0 else -1.0
+    else:
+        y[n + index] = 0.0
+        train.stuck[index] = 1
+        stop_time[index] = t
+        net, margin = train.margin(t, y, index)
+        if margin < 0.0:
+            train.stuck[index] = 0
+            train.direction[index] = 1.0 if net > 0.0 else -1.0
+
+
+def run(problem) -> RawSolution:
+    """Integrate an assembled :class:`~brakewave.assembly.Problem` with scipy's RK45."""
+    p = problem
+    n = p.n
+    train = _Train(p)
+    peaks = _Peaks(n - 1)
+    stop_time = np.full(n, np.nan)
+    t, y = p.t0, p.y0.copy()
+    samples_t, samples_y, samples_s, samples_d = [], [], [], []
+    next_out = 0
+    accepted = nfev = 0
+    status = 1
+    while t < p.t_end:
+        sol = solve_ivp(train.rhs, (t, p.t_end), y, method="RK45", rtol=p.rtol, atol=p.atol,
+                        events=train.events(), dense_output=True)
+        nfev += sol.nfev
+        accepted += sol.t.size - 1
+        t_stop = sol.t[-1]
+        out_times = p.t0 + p.output_step * np.arange(next_out, int(t_stop / p.output_step) + 1)
+        out_times = out_times[out_times <= t_stop]
+        if out_times.size:
+            samples_t.append(out_times)
+            samples_y.append(sol.sol(out_times).T)
+            samples_s.append(np.repeat(train.stuck[None, :], out_times.size, axis=0))
+            samples_d.append(np.repeat(train.direction[None, :], out_times.size, axis=0))
+            next_out += out_times.size
+        peaks.update(sol.t, train.forces(sol.t, sol.y))
+        _interior_peaks(sol, n, p.cpl, peaks)
+        t, y = t_stop, sol.y[:, -1].copy()
+        if sol.status != 1:
+            status = 1 if sol.status == 0 else 3
+            break
+        index = next(i for i, e in enumerate(sol.t_events) if e.size)
+        t, y = float(sol.t_events[index][0]), sol.y_events[index][0].copy()
+        _switch_mode(train, index, t, y, stop_time)
+        for i in range(n):  # a release elsewhere can fall on the same instant
+            if train.stuck[i] and train.margin(t, y, i)[1] < 0.0:
+                _switch_mode(train, i, t, y, stop_time)
+        peaks.update(np.array([t]), train.forces(np.array([t]), y[:, None]))
+        if train.stuck.all():
+            status = 0
+            break
+    samples_t.append(np.array([t]))
+    samples_y.append(y[None, :])
+    samples_s.append(train.stuck[None, :].copy())
+    samples_d.append(train.direction[None, :].copy())
+    times = np.concatenate(samples_t)
+    keep = np.concatenate(([True], np.diff(times) > 0))
+    return RawSolution(
+        t=times[keep], y=np.concatenate(samples_y)[keep],
+        stuck=np.concatenate(samples_s)[keep].astype(bool),
+        direction=np.concatenate(samples_d)[keep], max_compression=peaks.max_c,
+        max_compression_time=peaks.max_c_t, max_tension=peaks.max_t,
+        max_tension_time=peaks.max_t_t, stop_time=stop_time, status=status,
+        accepted_steps=accepted, rejected_steps=0, rhs_evaluations=nfev, failure_time=t,
+    )

@@ -1,0 +1,298 @@
+"""Matplotlib figures of a simulation :class:`~brakewave.results.Result`.
+
+Every ``plot_*`` function takes a result and an optional :class:`matplotlib.axes.Axes` and returns
+the Axes it drew on. Without an ``ax`` a new :class:`matplotlib.figure.Figure` is made through the
+object API, so no GUI backend (and no :mod:`matplotlib.pyplot`) is needed; nothing here ever
+calls ``show()``.
+
+Sign convention, as everywhere in brakewave: positive coupling force = compression (buffers),
+negative = tension (draw gear); couplings are numbered 1 … n−1 from the front.
+
+The figures follow the founding paper: coupling forces against time (figs 5–6) and the peak
+compressive and tensile force along the train, compared between compositions (fig 8).
+"""
+
+from __future__ import annotations
+
+import io
+import logging
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+__all__ = [
+    "plot_brake_cylinder_pressure",
+    "plot_coupling_forces",
+    "plot_peak_forces",
+    "plot_speed",
+    "render_comparison_figure",
+    "render_run_figures",
+    "save_comparison_figure",
+    "save_run_figures",
+]
+
+logger = logging.getLogger(__name__)
+
+#: Unit conversions for display only; the results stay in SI.
+NEWTON_PER_KILONEWTON = 1.0e3
+PASCAL_PER_BAR = 1.0e5
+METRE_PER_SECOND_PER_KM_PER_HOUR = 1.0 / 3.6
+
+FIGURE_SIZE = (8.0, 4.5)  # [in]
+FIGURE_DPI = 120  # [1/in]
+
+
+def _new_axes(ax: Axes | None) -> Axes:
+    """Return ``ax``, or the Axes of a new, backend-free Figure when ``ax`` is None."""
+    if ax is not None:
+        return ax
+    figure = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
+    return figure.add_subplot()
+
+
+def _scenario_name(result: Any) -> str:
+    """Name of the scenario that produced ``result`` (``"scenario"`` if it has none)."""
+    return str(getattr(result.scenario, "name", "scenario"))
+
+
+def _finish(ax: Axes, title: str, xlabel: str, ylabel: str, legend_entries: int) -> Axes:
+    """Set title and axis labels, a grid and (for a readable number of lines) a legend."""
+    ax.set_title(title)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if 0 < legend_entries <= 30:
+        ax.legend(fontsize="small", ncols=2 if legend_entries > 6 else 1)
+    return ax
+
+
+def plot_coupling_forces(
+    result: Any, ax: Axes | None = None, couplings: Iterable[int] | None = None
+) -> Axes:
+    """Force in every coupling against time, compression up.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``time`` [s] and ``coupling_force`` [N] (positive =
+        compression).
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+    couplings : iterable of int, optional
+        Coupling numbers to draw, 1 … n−1 from the front [-]; all of them when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, force in [kN] against time [s].
+    """
+    ax = _new_axes(ax)
+    force = np.asarray(result.coupling_force, dtype=float)
+    numbers = list(range(1, force.shape[1] + 1)) if couplings is None else list(couplings)
+    for j in numbers:
+        if not 1 <= j <= force.shape[1]:
+            raise ValueError(f"coupling {j} is outside the train (1 … {force.shape[1]})")
+        ax.plot(result.time, force[:, j - 1] / NEWTON_PER_KILONEWTON, label=f"coupling {j}")
+    ax.axhline(0.0, color="black", linewidth=0.6)
+    return _finish(
+        ax,
+        f"Coupling forces: {_scenario_name(result)}",
+        "time [s]",
+        "coupling force [kN] (compression +, tension −)",
+        len(numbers),
+    )
+
+
+def _as_sequence(results: Any) -> list[Any]:
+    """One result or a sequence of results, as a list."""
+    if isinstance(results, Sequence) and not isinstance(results, str):
+        return list(results)
+    return [results]
+
+
+def plot_peak_forces(
+    results: Any, ax: Axes | None = None, labels: Sequence[str] | None = None
+) -> Axes:
+    """Peak compression (above zero) and peak tension (below zero) along the train.
+
+    Parameters
+    ----------
+    results : Result or sequence of Result
+        One result, or several to compare (e.g. uniform train vs locomotive + coaches). Uses
+        ``metrics.max_compression`` and ``metrics.max_tension`` [N, magnitudes ≥ 0].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+    labels : sequence of str, optional
+        One label per result; the scenario names when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, peak force [kN] against coupling number [-].
+    """
+    runs = _as_sequence(results)
+    if not runs:
+        raise ValueError("plot_peak_forces needs at least one result")
+    names = [_scenario_name(r) for r in runs] if labels is None else list(labels)
+    if len(names) != len(runs):
+        raise ValueError(f"got {len(names)} labels for {len(runs)} results")
+    ax = _new_axes(ax)
+    for run, name, colour in zip(runs, names, _colours(len(runs)), strict=True):
+        compression = np.asarray(run.metrics.max_compression, dtype=float)
+        tension = np.asarray(run.metrics.max_tension, dtype=float)
+        number = np.arange(1, compression.size + 1)
+        ax.plot(
+            number,
+            compression / NEWTON_PER_KILONEWTON,
+            "o-",
+            color=colour,
+            label=f"{name}: compression",
+        )
+        ax.plot(
+            number, -tension / NEWTON_PER_KILONEWTON, "s--", color=colour, label=f"{name}: tension"
+        )
+    ax.axhline(0.0, color="black", linewidth=0.6)
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    subject = " vs ".join(names) if len(names) <= 2 else f"{len(names)} scenarios"
+    title = f"Peak coupling forces: {subject}"
+    return _finish(
+        ax,
+        title,
+        "coupling number from the front [-]",
+        "peak force [kN] (compression +, tension −)",
+        2 * len(runs),
+    )
+
+
+def _colours(count: int) -> list[str]:
+    """``count`` colours from matplotlib's default cycle, repeating when needed."""
+    cycle = [f"C{i}" for i in range(10)]
+    return [cycle[i % len(cycle)] for i in range(count)]
+
+
+def _vehicle_labels(result: Any, count: int) -> list[str]:
+    """Legend labels of the vehicles: "i: name" when the scenario names them."""
+    try:
+        names = [v.name for v in result.scenario.train.vehicles]
+    except AttributeError:
+        names = []
+    if len(names) != count:
+        return [f"vehicle {i}" for i in range(1, count + 1)]
+    return [f"{i}: {name}" for i, name in enumerate(names, start=1)]
+
+
+def _plot_per_vehicle(
+    result: Any, ax: Axes | None, values: np.ndarray, title: str, ylabel: str
+) -> Axes:
+    """Draw one line per vehicle (columns of ``values``) against ``result.time``."""
+    ax = _new_axes(ax)
+    labels = _vehicle_labels(result, values.shape[1])
+    for i, label in enumerate(labels):
+        ax.plot(result.time, values[:, i], label=label)
+    return _finish(ax, f"{title}: {_scenario_name(result)}", "time [s]", ylabel, len(labels))
+
+
+def plot_speed(result: Any, ax: Axes | None = None) -> Axes:
+    """Speed of every vehicle against time.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``time`` [s] and ``speed`` [m/s].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, speed [km/h] against time [s].
+    """
+    speed = np.asarray(result.speed, dtype=float) / METRE_PER_SECOND_PER_KM_PER_HOUR
+    return _plot_per_vehicle(result, ax, speed, "Speed", "speed [km/h]")
+
+
+def plot_brake_cylinder_pressure(result: Any, ax: Axes | None = None) -> Axes:
+    """Brake cylinder pressure of every vehicle against time: the braking wave.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``time`` [s] and ``brake_cylinder_pressure`` [Pa, relative].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, pressure [bar] against time [s].
+    """
+    pressure = np.asarray(result.brake_cylinder_pressure, dtype=float) / PASCAL_PER_BAR
+    return _plot_per_vehicle(
+        result, ax, pressure, "Brake cylinder pressure", "brake cylinder pressure [bar]"
+    )
+
+
+def _png_bytes(ax: Axes) -> bytes:
+    """Render the figure holding ``ax`` to PNG bytes."""
+    buffer = io.BytesIO()
+    ax.get_figure().savefig(buffer, format="png")
+    return buffer.getvalue()
+
+
+def render_run_figures(result: Any) -> dict[str, bytes]:
+    """Render the four figures of one run to PNG, by file name, without writing anything.
+
+    Returns
+    -------
+    dict of str to bytes
+        ``coupling_forces.png``, ``peak_forces.png``, ``speed.png`` and
+        ``brake_cylinder_pressure.png``.
+    """
+    return {
+        "coupling_forces.png": _png_bytes(plot_coupling_forces(result)),
+        "peak_forces.png": _png_bytes(plot_peak_forces(result)),
+        "speed.png": _png_bytes(plot_speed(result)),
+        "brake_cylinder_pressure.png": _png_bytes(plot_brake_cylinder_pressure(result)),
+    }
+
+
+def render_comparison_figure(results: Sequence[Any], labels: Sequence[str] | None) -> bytes:
+    """Render the peak-force comparison of several results to PNG bytes."""
+    return _png_bytes(plot_peak_forces(results, labels=labels))
+
+
+def save_run_figures(result: Any, directory: str | Path) -> list[Path]:
+    """Write the four figures of one run into ``directory`` (created if needed), atomically.
+
+    All figures are rendered before the first file is written.
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    from brakewave.io.results_files import write_payloads
+
+    return write_payloads(directory, render_run_figures(result))
+
+
+def save_comparison_figure(
+    results: Sequence[Any], labels: Sequence[str] | None, path: str | Path
+) -> Path:
+    """Write the peak-force comparison of several results to the PNG file ``path``, atomically.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    from brakewave.io.results_files import atomic_write_bytes
+
+    data = render_comparison_figure(results, labels)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return atomic_write_bytes(path, data)

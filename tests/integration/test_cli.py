@@ -1,0 +1,135 @@
+"""The ``brakewave`` command end to end: exit codes, output files, one-line errors.
+
+Kept few: each simulation costs about a second (plus the numba compile on the first one).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from typer.testing import CliRunner
+
+import brakewave
+from brakewave.cli import app
+from brakewave.errors import IntegrationError
+
+RUN_FILES = {
+    "vehicles.csv",
+    "couplings.csv",
+    "vehicles.parquet",
+    "couplings.parquet",
+    "summary.json",
+    "peaks.csv",
+    "coupling_forces.png",
+    "peak_forces.png",
+    "speed.png",
+    "brake_cylinder_pressure.png",
+}
+CASES = ("coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-9x50t")
+
+
+@pytest.fixture
+def runner(tmp_path, monkeypatch) -> CliRunner:
+    """A runner working in an empty temporary directory (so default outputs land there)."""
+    monkeypatch.chdir(tmp_path)
+    return CliRunner()
+
+
+def _bad_scenario(tmp_path: Path) -> Path:
+    """The founding case with a negative vehicle mass."""
+    source = Path(brakewave.__file__).parent / "library" / "cases" / "coaches-10x30t.toml"
+    text = source.read_text().replace('mass = "30 t"', 'mass = "-30 t"')
+    assert '"-30 t"' in text
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    return path
+
+
+def test_version_and_light_import() -> None:
+    # --version through the console-script entry point; the CLI module must not pull in
+    # matplotlib or pandas at import time (so `brakewave --help` starts fast)
+    code = (
+        "import sys; import brakewave.cli as c; "
+        "print(sorted(m for m in ('matplotlib', 'pandas') if m in sys.modules)); "
+        "sys.argv = ['brakewave', '--version']; c.main()"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert lines[0] == "[]"
+    assert lines[1].startswith("brakewave ")
+
+
+def test_run_default_case_writes_everything(runner) -> None:
+    outcome = runner.invoke(app, ["run"])
+    assert outcome.exit_code == 0, outcome.output
+    directory = Path("brakewave-output") / "coaches-10x30t"
+    assert {p.name for p in directory.iterdir()} == RUN_FILES
+    assert "stopping distance" in outcome.stdout
+    assert str(directory) in outcome.stdout
+    summary = json.loads((directory / "summary.json").read_text())
+    assert summary["stopping_distance"] > 0
+    assert summary["provenance"]["engine"] == "fast"
+    peaks = pd.read_csv(directory / "peaks.csv")
+    assert peaks["coupling"].tolist() == list(range(1, 10))
+    vehicles = pd.read_parquet(directory / "vehicles.parquet")
+    assert set(vehicles["vehicle"]) == set(range(1, 11))
+
+
+def test_compare_two_cases(runner, tmp_path) -> None:
+    outcome = runner.invoke(app, ["compare", "coaches-10x30t", "loco120-9x30t", "-o", "cmp"])
+    assert outcome.exit_code == 0, outcome.output
+    table = pd.read_csv(tmp_path / "cmp" / "comparison.csv")
+    assert table.groupby("scenario").size().to_dict() == {"coaches-10x30t": 9, "loco120-9x30t": 9}
+    assert (tmp_path / "cmp" / "comparison_peaks.png").stat().st_size > 0
+    assert "loco120-9x30t" in outcome.stdout
+
+
+def test_cases_lists_the_packaged_cases(runner) -> None:
+    outcome = runner.invoke(app, ["cases"])
+    assert outcome.exit_code == 0, outcome.output
+    for name in CASES:
+        assert name in outcome.stdout
+
+
+@pytest.mark.parametrize(
+    "arguments",
+    [
+        ["run", "BAD"],
+        ["run", "no-such-file.toml"],
+        ["run", "--engine", "warp"],
+        ["run", "--tolerance", "-1"],
+        ["compare", "coaches-10x30t"],
+    ],
+    ids=["bad-scenario", "missing-file", "bad-engine", "bad-tolerance", "compare-one"],
+)
+def test_user_mistake_one_line_exit_2_nothing_created(runner, tmp_path, arguments) -> None:
+    bad = _bad_scenario(tmp_path)
+    arguments = [str(bad) if a == "BAD" else a for a in arguments]
+    outcome = runner.invoke(app, arguments)
+    assert outcome.exit_code == 2, outcome.output
+    lines = outcome.stderr.splitlines()
+    assert len(lines) == 1, outcome.stderr
+    assert lines[0].startswith("error: ")
+    assert "Traceback" not in outcome.output
+    assert outcome.stdout == ""
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]  # nothing created
+    if arguments[1] == str(bad):
+        assert "bad.toml" in lines[0]
+        assert "mass" in lines[0]
+
+
+def test_integration_error_exit_1(runner, tmp_path, monkeypatch) -> None:
+    def failing(*args, **kwargs):
+        raise IntegrationError("step size collapsed", time=1.25, location="coupling 3")
+
+    monkeypatch.setattr(brakewave, "simulate", failing)
+    outcome = runner.invoke(app, ["run"])
+    assert outcome.exit_code == 1, outcome.output
+    assert outcome.stderr.strip() == ("error: step size collapsed at t = 1.25 s at coupling 3")
+    assert list(tmp_path.iterdir()) == []

@@ -1,0 +1,136 @@
+"""Tests of brakewave.plotting on a small synthetic result (no simulation needed)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from brakewave import plotting
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+@dataclass
+class FakeResult:
+    """The attributes of brakewave.results.Result that plotting reads, synthetic values."""
+
+    n_vehicles: int = 4
+    time: np.ndarray = field(default_factory=lambda: np.linspace(0.0, 10.0, 51))
+    scenario: SimpleNamespace = field(init=False)
+    speed: np.ndarray = field(init=False)
+    brake_cylinder_pressure: np.ndarray = field(init=False)
+    coupling_force: np.ndarray = field(init=False)
+    metrics: SimpleNamespace = field(init=False)
+
+    def __post_init__(self) -> None:
+        n, t = self.n_vehicles, self.time[:, None]
+        vehicles = [SimpleNamespace(name=f"coach{i}") for i in range(1, n + 1)]
+        self.scenario = SimpleNamespace(name="fake-4", train=SimpleNamespace(vehicles=vehicles))
+        self.speed = np.maximum(50.0 - 5.0 * t, 0.0) * np.ones(n)  # [m/s]
+        self.brake_cylinder_pressure = 3.8e5 * np.clip(t - 0.1 * np.arange(n), 0, 1)  # [Pa]
+        self.coupling_force = 1.0e5 * np.sin(t + np.arange(n - 1))  # [N]
+        self.metrics = SimpleNamespace(
+            max_compression=np.array([1.0e5, 2.0e5, 1.5e5]),
+            max_tension=np.array([0.5e5, 0.0, 0.8e5]),
+        )
+
+
+def test_coupling_forces_in_kilonewton_compression_up() -> None:
+    result = FakeResult()
+    ax = plotting.plot_coupling_forces(result)
+    lines = [line for line in ax.get_lines() if line.get_label().startswith("coupling")]
+    assert [line.get_label() for line in lines] == ["coupling 1", "coupling 2", "coupling 3"]
+    # exact unit conversion N -> kN, sign kept (compression positive)
+    assert_allclose(lines[1].get_ydata(), result.coupling_force[:, 1] / 1e3, rtol=0, atol=0)
+    assert "fake-4" in ax.get_title()
+    assert "[kN]" in ax.get_ylabel()
+    assert "[s]" in ax.get_xlabel()
+
+
+def test_coupling_forces_selection_and_given_axes() -> None:
+    from matplotlib.figure import Figure
+
+    ax = Figure().add_subplot()
+    assert plotting.plot_coupling_forces(FakeResult(), ax=ax, couplings=[3]) is ax
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert "coupling 3" in labels
+    assert "coupling 1" not in labels
+
+
+def test_coupling_outside_train_rejected() -> None:
+    with pytest.raises(ValueError, match="coupling 4"):
+        plotting.plot_coupling_forces(FakeResult(), couplings=[4])
+
+
+def test_peak_forces_tension_drawn_below_zero() -> None:
+    result = FakeResult()
+    ax = plotting.plot_peak_forces(result)
+    by_label = {line.get_label(): line for line in ax.get_lines()}
+    compression = by_label["fake-4: compression"]
+    tension = by_label["fake-4: tension"]
+    assert_allclose(compression.get_xdata(), [1, 2, 3])
+    assert_allclose(compression.get_ydata(), [100.0, 200.0, 150.0], rtol=0, atol=0)
+    assert_allclose(tension.get_ydata(), [-50.0, 0.0, -80.0], rtol=0, atol=0)
+
+
+def test_peak_forces_comparison_with_labels() -> None:
+    ax = plotting.plot_peak_forces([FakeResult(), FakeResult()], labels=["30 t", "50 t"])
+    labels = {line.get_label() for line in ax.get_lines()}
+    assert {"30 t: compression", "50 t: tension"} <= labels
+    with pytest.raises(ValueError, match="labels"):
+        plotting.plot_peak_forces([FakeResult()], labels=["a", "b"])
+
+
+def test_speed_in_km_per_hour_and_pressure_in_bar() -> None:
+    result = FakeResult()
+    speed = plotting.plot_speed(result).get_lines()
+    assert len(speed) == result.n_vehicles
+    assert speed[0].get_label() == "1: coach1"
+    assert_allclose(speed[0].get_ydata()[0], 180.0)  # 50 m/s = 180 km/h
+    pressure = plotting.plot_brake_cylinder_pressure(result)
+    assert_allclose(pressure.get_lines()[0].get_ydata().max(), 3.8)  # 3.8e5 Pa = 3.8 bar
+    assert "[bar]" in pressure.get_ylabel()
+
+
+def test_save_run_figures_writes_pngs(tmp_path) -> None:
+    paths = plotting.save_run_figures(FakeResult(), tmp_path / "out")
+    names = sorted(p.name for p in paths)
+    assert names == [
+        "brake_cylinder_pressure.png",
+        "coupling_forces.png",
+        "peak_forces.png",
+        "speed.png",
+    ]
+    for path in paths:
+        assert path.read_bytes().startswith(PNG_SIGNATURE)
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == names  # no temporaries
+
+
+def test_save_comparison_figure(tmp_path) -> None:
+    path = plotting.save_comparison_figure(
+        [FakeResult(), FakeResult(3)], ["a", "b"], tmp_path / "cmp.png"
+    )
+    assert path.read_bytes().startswith(PNG_SIGNATURE)
+
+
+@pytest.fixture(scope="module")
+def real_result():
+    """The founding case, simulated once for this module."""
+    import brakewave
+
+    return brakewave.simulate(brakewave.load_scenario("coaches-10x30t"))
+
+
+def test_real_result_figures(real_result) -> None:
+    figures = plotting.render_run_figures(real_result)
+    assert all(data.startswith(PNG_SIGNATURE) for data in figures.values())
+    ax = plotting.plot_peak_forces(real_result)
+    line = ax.get_lines()[0]
+    # the plotted peaks are exactly the metrics in kN
+    assert_allclose(line.get_ydata(), real_result.metrics.max_compression / 1e3, rtol=0, atol=0)
+    assert line.get_xdata().tolist() == list(range(1, real_result.n_couplings + 1))
+    assert "coaches-10x30t" in ax.get_title()
