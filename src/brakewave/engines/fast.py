@@ -39,14 +39,14 @@ _PEAK_BISECTIONS = 20
 """Enough for a peak: near an extremum the force error is quadratic in the time error."""
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _grow(samples, width, dtype_like):
     out = np.empty((samples.shape[0] * 2, width), dtype_like.dtype)
     out[: samples.shape[0]] = samples
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _zero_crossing(coef, index, sign):
     """θ ∈ (0, 1] of the first zero of ``sign · y_index(θ)`` on the dense output (bisection;
     the value is positive at θ = 0 and not positive at θ = 1)."""
@@ -60,7 +60,7 @@ def _zero_crossing(coef, index, sign):
     return hi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _update_peaks(t, forces, n_c, max_c, max_c_t, max_t, max_t_t):
     for j in range(n_c):
         if forces[j] > max_c[j]:
@@ -71,7 +71,7 @@ def _update_peaks(t, forces, n_c, max_c, max_c_t, max_t, max_t_t):
             max_t_t[j] = t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _release_held(n, stuck, direction, cf, bf, gf):
     """Free the stuck vehicles whose brake cannot hold them; True if any changed."""
     changed = False
@@ -85,7 +85,7 @@ def _release_held(n, stuck, direction, cf, bf, gf):
     return changed
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _margin_at(theta, t, h, coef, i, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
                profile_g, ym, cf, bf, pf, gf):
     """Holding margin of stuck vehicle i at θ of the step, from the dense output."""
@@ -96,7 +96,7 @@ def _margin_at(theta, t, h, coef, i, n, veh, fill_t, fill_f, fill_n, cpl, profil
     return holding_margin(i, n, cf, bf, gf)[1]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _first_release(t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n, cpl, profile_x,
                    profile_g, ym, cf, bf, pf, gf):
     """Index and θ of the earliest stuck vehicle whose brake stops holding it within the step
@@ -120,7 +120,7 @@ def _first_release(t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n, cpl, profi
     return first, theta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, max_c, max_c_t, max_t, max_t_t):
     """Peaks between the ends of a step: where a coupling's deflection rate changes sign
     within the step, its deflection is extreme; locate that instant on the dense output and
@@ -149,7 +149,7 @@ def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, max_c, max_c_t, max
             max_t_t[j] = when
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _first_stop(n, y1, coef, stuck, direction):
     """Index and θ of the earliest vehicle whose speed crossed zero in the step (−1 if none)."""
     first, theta = -1, 2.0
@@ -161,7 +161,7 @@ def _first_stop(n, y1, coef, stuck, direction):
     return first, theta
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
               atol, rtol, output_step, max_steps):
     """Integrate the train from (t0, y0) until it stops or ``t_end``; see the module doc."""
@@ -327,7 +327,7 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
             failure_component)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def n_out_needed(next_out, t_new):
     """Whether the next output time falls within the step just taken."""
     return next_out <= t_new

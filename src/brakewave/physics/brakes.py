@@ -57,7 +57,7 @@ def filling_table(distributor: Distributor) -> tuple[np.ndarray, np.ndarray]:
     return times, fractions
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def pressure_fraction(tau, times, fractions, i, count):
     """Filling diagram φ(τ) [-] of vehicle ``i`` at time ``tau`` [s] since its distributor
     started, linear between the first ``count`` breakpoints ``times[i]``/``fractions[i]``."""
@@ -89,7 +89,7 @@ def brake_gain(brake: DiscBrake) -> float:
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def disc_brake_force(pressure, area, opposing_force, gain, friction):
     """Retarding force F_f [N] of one vehicle's disc brakes, seed eq. (2).
 

@@ -47,13 +47,13 @@ V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
 N_VEHICLE_PARAMS = 13
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def state_size(n):
     """Length of the state vector of a train of ``n`` vehicles."""
     return 4 * n + 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def _gradient_at(position, profile_x, profile_g):
     """Gradient [-] at ``position`` [m] of a step profile (first section extends backwards)."""
     k = 0
@@ -62,7 +62,7 @@ def _gradient_at(position, profile_x, profile_g):
     return profile_g[k]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
                     coupling_out, brake_out, pressure_out, gravity_out):
     """Coupling forces, brake forces, cylinder pressures and gravity forces at (t, y).
@@ -91,7 +91,7 @@ def evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profil
         gravity_out[i] = veh[i, V_MASS] * GRAVITY * grade
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
               profile_g, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out):
     """Right-hand side dy/dt of the train (layout in the module docstring), written into row
@@ -133,7 +133,7 @@ def train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profi
     dydt[stage, 4 * n + 1] = coupling_power
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def holding_margin(i, n, coupling_force_values, brake_out, gravity_out):
     """Net non-brake force on vehicle i [N] (positive forward) for a vehicle at standstill,
     and whether its brake can hold it: returns (net force, brake force − |net force|)."""
@@ -145,7 +145,7 @@ def holding_margin(i, n, coupling_force_values, brake_out, gravity_out):
     return net, brake_out[i] - abs(net)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def evaluate_samples(t, y, stuck, direction, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
                      profile_g):
     """Accelerations, coupling forces, brake forces, cylinder pressures and gravity forces at
