@@ -72,9 +72,7 @@ def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
     resistance = float(y_end[4 * n - 1])
     gravity = float(y_end[4 * n])
     coupling = float(y_end[4 * n + 1])
-    stored = float(
-        sum(coupling_stored_energy(y_end[1 + j], problem.cpl, j) for j in range(n - 1))
-    )
+    stored = float(sum(coupling_stored_energy(y_end[1 + j], problem.cpl, j) for j in range(n - 1)))
     lost = kinetic_0 - kinetic_end
     residual = (lost - brake - resistance - gravity - coupling) / kinetic_0
     return {

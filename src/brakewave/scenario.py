@@ -43,9 +43,7 @@ class SolverSettings(Component):
     control; absolute tolerances are derived from it and the scenario's scales."""
 
     engine: Literal["fast", "scipy"] = Field("fast", description="Integration engine.")
-    tolerance: float = Field(
-        1.0e-6, gt=1.0e-12, le=1.0e-2, description="Relative tolerance [-]."
-    )
+    tolerance: float = Field(1.0e-6, gt=1.0e-12, le=1.0e-2, description="Relative tolerance [-].")
     max_time: Time = Field(600.0, gt=0.0, le=36_000.0, description="Time limit [s].")
     output_step: Time = Field(
         0.02, gt=0.0, le=10.0, description="Interval of the output samples [s]."
@@ -63,8 +61,8 @@ class Scenario(Component):
     brake_command: BrakeCommand = Field(default_factory=BrakeCommand)
     track: Track = Field(default_factory=Track)
     running_resistance: bool = Field(
-        True, description="Include running resistance (off = the founding paper's first "
-        "approximation)."
+        True,
+        description="Include running resistance (off = the founding paper's first approximation).",
     )
     solver: SolverSettings = Field(default_factory=SolverSettings)
     seed: int = Field(0, ge=0, description="Seed of every random draw [-].")

@@ -71,7 +71,9 @@ def _check(raw: RawSolution, problem: Problem) -> None:
         "coupling_deflection": last[1:n].tolist(),
     }
     raise IntegrationError(
-        STATUS[raw.status], time=raw.failure_time, location=_component_name(raw.failure_component, n),
+        STATUS[raw.status],
+        time=raw.failure_time,
+        location=_component_name(raw.failure_component, n),
         state=state,
     )
 
@@ -96,8 +98,18 @@ def _build_result(
 ) -> Result:
     n = problem.n
     acceleration, coupling, brake, pressure, _ = evaluate_samples(
-        raw.t, raw.y, raw.stuck.astype(np.int64), raw.direction, n, problem.veh, problem.fill_t,
-        problem.fill_f, problem.fill_n, problem.cpl, problem.profile_x, problem.profile_g,
+        raw.t,
+        raw.y,
+        raw.stuck.astype(np.int64),
+        raw.direction,
+        n,
+        problem.veh,
+        problem.fill_t,
+        problem.fill_f,
+        problem.fill_n,
+        problem.cpl,
+        problem.profile_x,
+        problem.profile_g,
     )
     deflection = raw.y[:, 1:n]
     position = raw.y[:, :1] + np.concatenate(

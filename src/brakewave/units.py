@@ -59,9 +59,7 @@ def to_si(value: object, unit: str) -> float:
     if isinstance(value, int | float):
         return float(value)
     if not isinstance(value, str):
-        raise UnitParseError(
-            f"expected a number or a string with a unit ({si_unit_label(unit)})"
-        )
+        raise UnitParseError(f"expected a number or a string with a unit ({si_unit_label(unit)})")
     registry = _registry()
     text = value.strip().replace("‰", " permille")
     try:

@@ -31,7 +31,8 @@ __all__ = [
 
 def _converter(unit: str):
     def convert(value: object) -> object:
-        if isinstance(value, str) or isinstance(value, int | float) and not isinstance(value, bool):
+        is_number = isinstance(value, int | float) and not isinstance(value, bool)
+        if isinstance(value, str) or is_number:
             try:
                 return to_si(value, unit)
             except UnitParseError as exc:

@@ -70,8 +70,7 @@ class Distributor(Component):
         0.10,
         gt=0.0,
         lt=1.0,
-        description="Pressure at the end of the first phase / max_pressure [-]; about 10 % "
-        "(seed).",
+        description="Pressure at the end of the first phase / max_pressure [-]; about 10 % (seed).",
     )
     first_phase_time: Time = Field(
         0.5,
@@ -142,8 +141,10 @@ class DiscBrake(Component):
         "less half a 110 mm radial pad height.",
     )
     wheel_diameter: Length = Field(
-        0.92, gt=0.2, le=2.0, description="Wheel diameter on the rolling circle D_o [m]; 920 mm "
-        "(seed)."
+        0.92,
+        gt=0.2,
+        le=2.0,
+        description="Wheel diameter on the rolling circle D_o [m]; 920 mm (seed).",
     )
     pad_friction: Fraction = Field(
         0.35,

@@ -21,7 +21,6 @@ from numba import njit
 from brakewave.engines.common import RawSolution
 from brakewave.numerics.dopri import (
     A,
-    B,
     C,
     E,
     dense_coefficients,
@@ -86,19 +85,39 @@ def _release_held(n, stuck, direction, cf, bf, gf):
 
 
 @njit(cache=True, error_model="numpy")
-def _margin_at(theta, t, h, coef, i, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-               profile_g, ym, cf, bf, pf, gf):
+def _margin_at(
+    theta,
+    t,
+    h,
+    coef,
+    i,
+    n,
+    veh,
+    fill_t,
+    fill_f,
+    fill_n,
+    cpl,
+    profile_x,
+    profile_g,
+    ym,
+    cf,
+    bf,
+    pf,
+    gf,
+):
     """Holding margin of stuck vehicle i at θ of the step, from the dense output."""
     for c in range(ym.shape[0]):
         ym[c] = dense_eval(coef, theta, c)
-    evaluate_forces(t + theta * h, ym, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                    profile_g, cf, bf, pf, gf)
+    evaluate_forces(
+        t + theta * h, ym, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, cf, bf, pf, gf
+    )
     return holding_margin(i, n, cf, bf, gf)[1]
 
 
 @njit(cache=True, error_model="numpy")
-def _first_release(t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                   profile_g, ym, cf, bf, pf, gf):
+def _first_release(
+    t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, ym, cf, bf, pf, gf
+):
     """Index and θ of the earliest stuck vehicle whose brake stops holding it within the step
     (the buffers hold the state at the end of the step; −1 if none)."""
     first, theta = -1, 2.0
@@ -108,13 +127,52 @@ def _first_release(t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n, cpl, profi
         lo, hi = 0.0, 1.0
         for _ in range(_BISECTIONS):
             mid = 0.5 * (lo + hi)
-            if _margin_at(mid, t, h, coef, i, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                          profile_g, ym, cf, bf, pf, gf) >= 0.0:
+            if (
+                _margin_at(
+                    mid,
+                    t,
+                    h,
+                    coef,
+                    i,
+                    n,
+                    veh,
+                    fill_t,
+                    fill_f,
+                    fill_n,
+                    cpl,
+                    profile_x,
+                    profile_g,
+                    ym,
+                    cf,
+                    bf,
+                    pf,
+                    gf,
+                )
+                >= 0.0
+            ):
                 lo = mid
             else:
                 hi = mid
-        _margin_at(1.0, t, h, coef, i, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                   profile_g, ym, cf, bf, pf, gf)
+        _margin_at(
+            1.0,
+            t,
+            h,
+            coef,
+            i,
+            n,
+            veh,
+            fill_t,
+            fill_f,
+            fill_n,
+            cpl,
+            profile_x,
+            profile_g,
+            ym,
+            cf,
+            bf,
+            pf,
+            gf,
+        )
         if hi < theta:
             first, theta = i, hi
     return first, theta
@@ -138,8 +196,9 @@ def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, max_c, max_c_t, max
                 lo = mid
             else:
                 hi = mid
-        force = coupling_force(dense_eval(coef, lo, 1 + j), 0.0, dense_eval(coef, lo, 2 * n + j),
-                               cpl, j)
+        force = coupling_force(
+            dense_eval(coef, lo, 1 + j), 0.0, dense_eval(coef, lo, 2 * n + j), cpl, j
+        )
         when = t + lo * h
         if force > max_c[j]:
             max_c[j] = force
@@ -162,8 +221,23 @@ def _first_stop(n, y1, coef, stuck, direction):
 
 
 @njit(cache=True, error_model="numpy")
-def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
-              atol, rtol, output_step, max_steps):
+def integrate(
+    y0,
+    t0,
+    t_end,
+    n,
+    veh,
+    fill_t,
+    fill_f,
+    fill_n,
+    cpl,
+    profile_x,
+    profile_g,
+    atol,
+    rtol,
+    output_step,
+    max_steps,
+):
     """Integrate the train from (t0, y0) until it stops or ``t_end``; see the module doc."""
     m = y0.shape[0]
     n_c = n - 1
@@ -195,8 +269,26 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
     n_out = 0
 
     t = t0
-    train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-              profile_g, k, 0, cf, bf, pf, gf)
+    train_rhs(
+        t,
+        y,
+        n,
+        stuck,
+        direction,
+        veh,
+        fill_t,
+        fill_f,
+        fill_n,
+        cpl,
+        profile_x,
+        profile_g,
+        k,
+        0,
+        cf,
+        bf,
+        pf,
+        gf,
+    )
     nfev = 1
     _update_peaks(t, cf, n_c, max_c, max_c_t, max_t, max_t_t)
     out_t[0, 0] = t
@@ -226,8 +318,26 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
                 for r in range(s):
                     acc += A[s, r] * k[r, i]
                 y1[i] = y[i] + h * acc
-            train_rhs(t + C[s] * h, y1, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl,
-                      profile_x, profile_g, k, s, cf, bf, pf, gf)
+            train_rhs(
+                t + C[s] * h,
+                y1,
+                n,
+                stuck,
+                direction,
+                veh,
+                fill_t,
+                fill_f,
+                fill_n,
+                cpl,
+                profile_x,
+                profile_g,
+                k,
+                s,
+                cf,
+                bf,
+                pf,
+                gf,
+            )
         nfev += 6
         worst, worst_q = 0, -1.0
         for i in range(m):
@@ -257,8 +367,25 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
         accepted += 1
         dense_coefficients(y, y1, k, h, coef)
         first, theta = _first_stop(n, y1, coef, stuck, direction)
-        freed, theta_free = _first_release(t, h, coef, n, stuck, veh, fill_t, fill_f, fill_n,
-                                           cpl, profile_x, profile_g, ym, cf, bf, pf, gf)
+        freed, theta_free = _first_release(
+            t,
+            h,
+            coef,
+            n,
+            stuck,
+            veh,
+            fill_t,
+            fill_f,
+            fill_n,
+            cpl,
+            profile_x,
+            profile_g,
+            ym,
+            cf,
+            bf,
+            pf,
+            gf,
+        )
         if freed >= 0 and theta_free < theta:
             first, theta = -1, theta_free
         else:
@@ -299,13 +426,49 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
                 stuck[first] = 1
                 stop_time[first] = t_new
             t = t_new
-            train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                      profile_g, k, 0, cf, bf, pf, gf)
+            train_rhs(
+                t,
+                y,
+                n,
+                stuck,
+                direction,
+                veh,
+                fill_t,
+                fill_f,
+                fill_n,
+                cpl,
+                profile_x,
+                profile_g,
+                k,
+                0,
+                cf,
+                bf,
+                pf,
+                gf,
+            )
             nfev += 1
         _update_peaks(t, cf, n_c, max_c, max_c_t, max_t, max_t_t)
         if _release_held(n, stuck, direction, cf, bf, gf):
-            train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                      profile_g, k, 0, cf, bf, pf, gf)
+            train_rhs(
+                t,
+                y,
+                n,
+                stuck,
+                direction,
+                veh,
+                fill_t,
+                fill_f,
+                fill_n,
+                cpl,
+                profile_x,
+                profile_g,
+                k,
+                0,
+                cf,
+                bf,
+                pf,
+                gf,
+            )
             nfev += 1
         if stuck.sum() == n:
             status = 0
@@ -321,10 +484,23 @@ def integrate(y0, t0, t_end, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, pro
         out_s[n_out] = stuck
         out_d[n_out] = direction
         n_out += 1
-    return (out_t[:n_out, 0].copy(), out_y[:n_out].copy(), out_s[:n_out].copy(),
-            out_d[:n_out].copy(), max_c[:n_c].copy(), max_c_t[:n_c].copy(), max_t[:n_c].copy(),
-            max_t_t[:n_c].copy(), stop_time, status, accepted, rejected, nfev, t,
-            failure_component)
+    return (
+        out_t[:n_out, 0].copy(),
+        out_y[:n_out].copy(),
+        out_s[:n_out].copy(),
+        out_d[:n_out].copy(),
+        max_c[:n_c].copy(),
+        max_c_t[:n_c].copy(),
+        max_t[:n_c].copy(),
+        max_t_t[:n_c].copy(),
+        stop_time,
+        status,
+        accepted,
+        rejected,
+        nfev,
+        t,
+        failure_component,
+    )
 
 
 @njit(cache=True, error_model="numpy")
@@ -336,14 +512,53 @@ def n_out_needed(next_out, t_new):
 def run(problem) -> RawSolution:
     """Integrate an assembled :class:`~brakewave.assembly.Problem` with the fast engine."""
     p = problem
-    (t, y, stuck, direction, max_c, max_c_t, max_t, max_t_t, stop_time, status, accepted,
-     rejected, nfev, t_last, failure_component) = integrate(
-        p.y0, p.t0, p.t_end, p.n, p.veh, p.fill_t, p.fill_f, p.fill_n, p.cpl, p.profile_x,
-        p.profile_g, p.atol, p.rtol, p.output_step, p.max_steps)
+    (
+        t,
+        y,
+        stuck,
+        direction,
+        max_c,
+        max_c_t,
+        max_t,
+        max_t_t,
+        stop_time,
+        status,
+        accepted,
+        rejected,
+        nfev,
+        t_last,
+        failure_component,
+    ) = integrate(
+        p.y0,
+        p.t0,
+        p.t_end,
+        p.n,
+        p.veh,
+        p.fill_t,
+        p.fill_f,
+        p.fill_n,
+        p.cpl,
+        p.profile_x,
+        p.profile_g,
+        p.atol,
+        p.rtol,
+        p.output_step,
+        p.max_steps,
+    )
     return RawSolution(
-        t=t, y=y, stuck=stuck.astype(bool), direction=direction, max_compression=max_c,
-        max_compression_time=max_c_t, max_tension=max_t, max_tension_time=max_t_t,
-        stop_time=stop_time, status=int(status), accepted_steps=int(accepted),
-        rejected_steps=int(rejected), rhs_evaluations=int(nfev), failure_time=float(t_last),
+        t=t,
+        y=y,
+        stuck=stuck.astype(bool),
+        direction=direction,
+        max_compression=max_c,
+        max_compression_time=max_c_t,
+        max_tension=max_t,
+        max_tension_time=max_t_t,
+        stop_time=stop_time,
+        status=int(status),
+        accepted_steps=int(accepted),
+        rejected_steps=int(rejected),
+        rhs_evaluations=int(nfev),
+        failure_time=float(t_last),
         failure_component=int(failure_component),
     )

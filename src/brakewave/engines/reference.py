@@ -39,8 +39,20 @@ class _Train:
         return (p.veh, p.fill_t, p.fill_f, p.fill_n, p.cpl, p.profile_x, p.profile_g)
 
     def rhs(self, t, y):
-        train_rhs(t, y, self.p.n, self.stuck, self.direction, *self._args(), self.dydt, 0,
-                  self.cf, self.bf, self.pf, self.gf)
+        train_rhs(
+            t,
+            y,
+            self.p.n,
+            self.stuck,
+            self.direction,
+            *self._args(),
+            self.dydt,
+            0,
+            self.cf,
+            self.bf,
+            self.pf,
+            self.gf,
+        )
         return self.dydt[0].copy()
 
     def margin(self, t, y, i):
@@ -52,11 +64,14 @@ class _Train:
         out = []
         for i in range(n):
             if self.stuck[i]:
+
                 def event(t, y, i=i):
                     return self.margin(t, y, i)[1]
             else:
+
                 def event(t, y, i=i, s=self.direction[i]):
                     return s * y[n + i]
+
             event.terminal = True
             event.direction = -1.0
             out.append(event)
@@ -67,8 +82,9 @@ class _Train:
         k = t.size
         stuck = np.repeat(self.stuck[None, :], k, axis=0)
         direction = np.repeat(self.direction[None, :], k, axis=0)
-        return evaluate_samples(t, np.ascontiguousarray(y.T), stuck, direction, self.p.n,
-                                *self._args())[1]
+        return evaluate_samples(
+            t, np.ascontiguousarray(y.T), stuck, direction, self.p.n, *self._args()
+        )[1]
 
 
 def _interior_peaks(sol, n, cpl, peaks) -> None:
@@ -77,6 +93,7 @@ def _interior_peaks(sol, n, cpl, peaks) -> None:
     rates = sol.y[n + 1 : 2 * n] - sol.y[n : 2 * n - 1]
     steps, couplings = np.nonzero(rates[:, :-1].T * rates[:, 1:].T < 0.0)
     for k, j in zip(steps, couplings, strict=True):
+
         def rate(t, j=j):
             state = sol.sol(t)
             return state[n + j + 1] - state[n + j]
@@ -103,8 +120,10 @@ class _Peaks:
             return
         if forces.shape[1] == 0:
             return
-        for values, best, when, sign in ((forces, self.max_c, self.max_c_t, 1.0),
-                                         (-forces, self.max_t, self.max_t_t, -1.0)):
+        for values, best, when in (
+            (forces, self.max_c, self.max_c_t),
+            (-forces, self.max_t, self.max_t_t),
+        ):
             k = np.argmax(values, axis=0)
             top = values[k, np.arange(values.shape[1])]
             better = top > best
@@ -142,8 +161,16 @@ def run(problem) -> RawSolution:
     accepted = nfev = 0
     status = 1
     while t < p.t_end:
-        sol = solve_ivp(train.rhs, (t, p.t_end), y, method="RK45", rtol=p.rtol, atol=p.atol,
-                        events=train.events(), dense_output=True)
+        sol = solve_ivp(
+            train.rhs,
+            (t, p.t_end),
+            y,
+            method="RK45",
+            rtol=p.rtol,
+            atol=p.atol,
+            events=train.events(),
+            dense_output=True,
+        )
         nfev += sol.nfev
         accepted += sol.t.size - 1
         t_stop = sol.t[-1]
@@ -178,10 +205,18 @@ def run(problem) -> RawSolution:
     times = np.concatenate(samples_t)
     keep = np.concatenate(([True], np.diff(times) > 0))
     return RawSolution(
-        t=times[keep], y=np.concatenate(samples_y)[keep],
+        t=times[keep],
+        y=np.concatenate(samples_y)[keep],
         stuck=np.concatenate(samples_s)[keep].astype(bool),
-        direction=np.concatenate(samples_d)[keep], max_compression=peaks.max_c,
-        max_compression_time=peaks.max_c_t, max_tension=peaks.max_t,
-        max_tension_time=peaks.max_t_t, stop_time=stop_time, status=status,
-        accepted_steps=accepted, rejected_steps=0, rhs_evaluations=nfev, failure_time=t,
+        direction=np.concatenate(samples_d)[keep],
+        max_compression=peaks.max_c,
+        max_compression_time=peaks.max_c_t,
+        max_tension=peaks.max_t,
+        max_tension_time=peaks.max_t_t,
+        stop_time=stop_time,
+        status=status,
+        accepted_steps=accepted,
+        rejected_steps=0,
+        rhs_evaluations=nfev,
+        failure_time=t,
     )

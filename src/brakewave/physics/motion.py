@@ -63,8 +63,22 @@ def _gradient_at(position, profile_x, profile_g):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
-                    coupling_out, brake_out, pressure_out, gravity_out):
+def evaluate_forces(
+    t,
+    y,
+    n,
+    veh,
+    fill_t,
+    fill_f,
+    fill_n,
+    cpl,
+    profile_x,
+    profile_g,
+    coupling_out,
+    brake_out,
+    pressure_out,
+    gravity_out,
+):
     """Coupling forces, brake forces, cylinder pressures and gravity forces at (t, y).
 
     Fills ``coupling_out`` (n − 1) [N], ``brake_out`` (n) [N, magnitude], ``pressure_out`` (n)
@@ -82,8 +96,9 @@ def evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profil
         tau = t - veh[i, V_START]
         p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
         pressure_out[i] = p
-        brake_out[i] = disc_brake_force(p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN],
-                                        veh[i, V_FRICTION])
+        brake_out[i] = disc_brake_force(
+            p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN], veh[i, V_FRICTION]
+        )
         if constant_grade:
             grade = profile_g[0]
         else:
@@ -92,16 +107,48 @@ def evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profil
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-              profile_g, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out):
+def train_rhs(
+    t,
+    y,
+    n,
+    stuck,
+    direction,
+    veh,
+    fill_t,
+    fill_f,
+    fill_n,
+    cpl,
+    profile_x,
+    profile_g,
+    dydt,
+    stage,
+    coupling_out,
+    brake_out,
+    pressure_out,
+    gravity_out,
+):
     """Right-hand side dy/dt of the train (layout in the module docstring), written into row
     ``stage`` of the 2-D array ``dydt``.
 
     ``stuck[i]`` is 1 for a vehicle held at standstill, ``direction[i]`` = ±1 the sign of its
     motion otherwise. The force buffers are filled as in :func:`evaluate_forces`.
     """
-    evaluate_forces(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
-                    coupling_out, brake_out, pressure_out, gravity_out)
+    evaluate_forces(
+        t,
+        y,
+        n,
+        veh,
+        fill_t,
+        fill_f,
+        fill_n,
+        cpl,
+        profile_x,
+        profile_g,
+        coupling_out,
+        brake_out,
+        pressure_out,
+        gravity_out,
+    )
     dydt[stage, 0] = y[n]
     resistance_power = 0.0
     gravity_power = 0.0
@@ -112,8 +159,9 @@ def train_rhs(t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profi
             dydt[stage, n + i] = 0.0
             continue
         s = direction[i]
-        resistance = running_resistance(abs(v), veh[i, V_RES_A], veh[i, V_RES_B],
-                                        veh[i, V_RES_C], veh[i, V_RES_DV])
+        resistance = running_resistance(
+            abs(v), veh[i, V_RES_A], veh[i, V_RES_B], veh[i, V_RES_C], veh[i, V_RES_DV]
+        )
         net = -s * (brake_out[i] + resistance) - gravity_out[i]
         if i < n - 1:
             net += coupling_out[i]
@@ -146,8 +194,9 @@ def holding_margin(i, n, coupling_force_values, brake_out, gravity_out):
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_samples(t, y, stuck, direction, n, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-                     profile_g):
+def evaluate_samples(
+    t, y, stuck, direction, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g
+):
     """Accelerations, coupling forces, brake forces, cylinder pressures and gravity forces at
     each output sample (rows of ``y``), from the same right-hand side the engines integrate."""
     nt = t.shape[0]
@@ -164,8 +213,26 @@ def evaluate_samples(t, y, stuck, direction, n, veh, fill_t, fill_f, fill_n, cpl
     pf = np.zeros(n)
     gf = np.zeros(n)
     for k in range(nt):
-        train_rhs(t[k], y[k], n, stuck[k], direction[k], veh, fill_t, fill_f, fill_n, cpl,
-                  profile_x, profile_g, dydt, 0, cf, bf, pf, gf)
+        train_rhs(
+            t[k],
+            y[k],
+            n,
+            stuck[k],
+            direction[k],
+            veh,
+            fill_t,
+            fill_f,
+            fill_n,
+            cpl,
+            profile_x,
+            profile_g,
+            dydt,
+            0,
+            cf,
+            bf,
+            pf,
+            gf,
+        )
         acceleration[k] = dydt[0, n : 2 * n]
         coupling[k] = cf
         brake[k] = bf
