@@ -48,7 +48,8 @@ class Distributor(Component):
     cylinder pressure rises quickly to ``first_phase_fraction`` of ``max_pressure`` within
     ``first_phase_time`` (the *first phase*), then to ``max_pressure`` at ``filling_time`` and
     stays there. ``shape = "exponential"`` replaces the second, linear rise by
-    ``1 − exp(−3 t'/t')`` scaled to reach 95 % at ``filling_time`` (physics.md §1.4). A
+    the exponential ``1 − exp(−3τ/τ_f)`` (physics.md §1.4: 95 % at τ_f), normalised so that
+    the diagram reaches ``max_pressure`` exactly at ``filling_time``. A
     ``table`` replaces the parameterised diagram altogether.
     """
 
@@ -64,7 +65,7 @@ class Distributor(Component):
         ge=0.0,
         le=10.0,
         description="Distributor response delay after the wave arrives [s]; choice within "
-        "0.1–0.3 s for position P (physics.md §1.4).",
+        "0.1–0.3 s for position P (physics.md §1.4, recommended default t_valve).",
     )
     first_phase_fraction: Fraction = Field(
         0.10,
@@ -83,8 +84,8 @@ class Distributor(Component):
         4.0,
         gt=0.0,
         le=120.0,
-        description="Time from the distributor's start to max_pressure (95 % for the "
-        "exponential shape) [s]; 4 s, position P (physics.md §1.3, 3–5 s).",
+        description="Time from the distributor's start to max_pressure [s]; 4 s, position P "
+        "(physics.md §1.3, 3–5 s to 95 %).",
     )
     shape: Literal["linear", "exponential"] = Field(
         "linear", description="Shape of the rise after the first phase."

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
-from brakewave.components.base import Component, Fraction
+from brakewave.components.base import Component, Fraction, Length
 
 __all__ = ["GradientProfile", "Track"]
 
@@ -13,8 +13,8 @@ class GradientProfile(Component):
     """Gradient as a step function of the distance from the train's starting point: the
     gradient ``gradient[k]`` applies from ``position[k]`` [m] to the next position."""
 
-    position: list[float] = Field(..., min_length=1, description="Start of each section [m].")
-    gradient: list[float] = Field(
+    position: list[Length] = Field(..., min_length=1, description="Start of each section [m].")
+    gradient: list[Fraction] = Field(
         ..., min_length=1, description="Gradient of each section, rise/run [-] (positive up)."
     )
 

@@ -30,7 +30,9 @@ class Vehicle(Component):
         description="Equivalent rotating mass / mass [-]; 4.8 % for a disc-braked coach "
         "(EN 14531-1 example, physics.md §3.2).",
     )
-    length: Length = Field(26.4, gt=0.0, le=100.0, description="Length over buffers [m].")
+    length: Length = Field(
+        26.0, gt=0.0, le=100.0, description="Length over buffers [m]; 26 m (seed)."
+    )
     axles: int = Field(4, ge=1, le=16, description="Number of axles [-].")
     brake: BrakeEquipment | None = Field(
         default_factory=DiscBrake, description="Friction brake; None for an unbraked vehicle."

@@ -103,7 +103,7 @@ A ``[vehicles.NAME]`` table holds the keys of :class:`~brakewave.components.Vehi
 (``law = "none"``, ``"davis"`` or ``"specific"``: :class:`~brakewave.components.NoResistance`,
 :class:`~brakewave.components.Davis`, :class:`~brakewave.components.Specific`)). A
 ``[couplings.NAME]`` table holds the keys of :class:`~brakewave.components.Coupling`
-(``damping``, ``transition_speed``, ``description``, ``source`` and the tables ``[buffers]``
+(``damping``, ``transition_stroke``, ``description``, ``source`` and the tables ``[buffers]``
 and ``[draw_gear]`` of :class:`~brakewave.components.CouplingSide`).
 
 ``extends = "PARENT"`` (a table of the same section or a library entry) inherits the
@@ -117,7 +117,7 @@ entry, or ``train[2].mass``). Types that no ``[[train]]`` entry uses are validat
 Errors
 ------
 Every mistake raises :class:`~brakewave.errors.ScenarioError`, whose message reads
-``FILE: field 'FIELD': WHAT (got VALUE); valid: RANGE``.
+``FILE, field 'FIELD': WHAT (got VALUE); valid: RANGE``.
 """
 
 from __future__ import annotations

@@ -1,0 +1,244 @@
+"""Benchmarks of brakewave (DESIGN.md "Budgets"). Run from the repository root:
+
+    python benchmarks/run_benchmarks.py            # full run (a few minutes on 2 cores)
+    python benchmarks/run_benchmarks.py --quick    # fewer repetitions, smaller trains
+
+It measures, after a warm-up (numba compiles once and caches on disk):
+
+(a) the founding case ``coaches-10x30t`` with the fast engine, median over >= 20 runs, both the
+    whole ``simulate()`` call and the engine alone
+    (``brakewave.engines.fast.run(brakewave.assembly.assemble(scenario))``), and with the scipy
+    reference engine at the same tolerance; the ratio scipy / fast and the step counts;
+(b) a 200-vehicle train of library coaches from 250 km/h with ``solver.max_time = 120 s``;
+(c) the cost against the number of vehicles (10, 25, 50, 100, 200): time per simulated second
+    and per vehicle, with the exponent of a power-law fit;
+(d) accepted and rejected steps of every run.
+
+It prints a table and writes ``benchmarks/results.json``. Timings are wall-clock
+(``time.perf_counter``) on whatever machine runs it; nothing here is a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent / "src"))  # run from a source tree without installing
+
+import numpy as np  # noqa: E402
+
+import brakewave as bw  # noqa: E402
+from brakewave.assembly import assemble  # noqa: E402
+from brakewave.engines import fast, reference  # noqa: E402
+from brakewave.io import parse_scenario  # noqa: E402
+
+FOUNDING_CASE = "coaches-10x30t"
+TRAIN_SIZES = (10, 25, 50, 100, 200)
+
+LONG_TRAIN = """\
+name = "coaches-{n}"
+description = "{n} library coaches of 30 t, emergency brake from 250 km/h (benchmark)"
+initial_speed = "250 km/h"
+running_resistance = false
+
+[solver]
+max_time = "120 s"
+
+[[train]]
+vehicle = "coach-26m-disc"
+count = {n}
+mass = "30 t"
+"""
+
+
+def long_train(n: int):
+    """A train of ``n`` library coaches, otherwise as the founding case, max_time 120 s."""
+    return parse_scenario(LONG_TRAIN.format(n=n), file=f"<benchmark coaches-{n}>")
+
+
+def timed(function, repeats: int) -> tuple[float, list[float], object]:
+    """Median wall time [s] of ``repeats`` calls, all times, and the last return value."""
+    times, value = [], None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        value = function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), times, value
+
+
+def founding_case(repeats: int, scipy_repeats: int) -> dict:
+    """(a): fast engine (whole simulate() and engine alone) against the scipy engine."""
+    scenario = bw.load_scenario(FOUNDING_CASE)
+    problem = assemble(scenario)
+    bw.simulate(scenario)  # warm-up: loads (or compiles) the cached kernels
+    fast.run(problem)
+    t_sim, _, result = timed(lambda: bw.simulate(scenario), repeats)
+    t_engine, _, raw = timed(lambda: fast.run(assemble(scenario)), repeats)
+    reference.run(problem)  # warm-up of the scipy path (numba RHS called from Python)
+    t_scipy, _, raw_scipy = timed(lambda: reference.run(assemble(scenario)), scipy_repeats)
+    summary = result.summary()
+    return {
+        "case": FOUNDING_CASE,
+        "tolerance": problem.rtol,
+        "repeats_fast": repeats,
+        "repeats_scipy": scipy_repeats,
+        "simulate_median_s": t_sim,
+        "fast_engine_median_s": t_engine,
+        "scipy_engine_median_s": t_scipy,
+        "ratio_scipy_over_fast_engine": t_scipy / t_engine,
+        "ratio_scipy_over_fast_simulate": t_scipy / t_sim,
+        "fast_steps": raw.accepted_steps,
+        "fast_rejected_steps": raw.rejected_steps,
+        "fast_rhs_evaluations": raw.rhs_evaluations,
+        "scipy_steps": raw_scipy.accepted_steps,
+        "scipy_rhs_evaluations": raw_scipy.rhs_evaluations,
+        "simulated_time_s": float(raw.t[-1]),
+        "stopping_distance_m": summary["stopping_distance"],
+        "max_compression_N": summary["max_compression"],
+        "max_tension_N": summary["max_tension"],
+    }
+
+
+def scaling(sizes, repeats: int) -> list[dict]:
+    """(b)–(d): cost of trains of ``sizes`` vehicles (engine alone, median of ``repeats``)."""
+    rows = []
+    for n in sizes:
+        scenario = long_train(n)
+        fast.run(assemble(scenario))  # warm-up
+        t_engine, _, raw = timed(lambda s=scenario: fast.run(assemble(s)), repeats)
+        t_sim, _, result = timed(lambda s=scenario: bw.simulate(s), max(1, repeats // 2))
+        simulated = float(raw.t[-1])
+        rows.append(
+            {
+                "vehicles": n,
+                "repeats": repeats,
+                "engine_median_s": t_engine,
+                "simulate_median_s": t_sim,
+                "simulated_time_s": simulated,
+                "stopped": raw.status == 0,
+                "status": result.stats.status,
+                "steps": raw.accepted_steps,
+                "rejected_steps": raw.rejected_steps,
+                "rhs_evaluations": raw.rhs_evaluations,
+                "engine_s_per_simulated_s": t_engine / simulated,
+                "engine_us_per_simulated_s_per_vehicle": 1e6 * t_engine / simulated / n,
+                "engine_us_per_step_per_vehicle": 1e6 * t_engine / raw.accepted_steps / n,
+            }
+        )
+        print(
+            f"  {n:4d} vehicles: {1e3 * t_engine:8.1f} ms, {raw.accepted_steps} steps", flush=True
+        )
+    return rows
+
+
+def fitted_exponent(rows: list[dict], key: str) -> float:
+    """Exponent p of a least-squares fit ``key ∝ n^p`` over the rows."""
+    n = np.array([r["vehicles"] for r in rows], float)
+    y = np.array([r[key] for r in rows], float)
+    return float(np.polyfit(np.log(n), np.log(y), 1)[0])
+
+
+def machine() -> dict:
+    import numba
+    import scipy
+
+    return {
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "processor": platform.processor() or platform.machine(),
+        "cpu_count": os.cpu_count(),
+        "numpy": np.__version__,
+        "numba": numba.__version__,
+        "scipy": scipy.__version__,
+        "brakewave": bw.__version__,
+    }
+
+
+def print_report(report: dict) -> None:
+    a = report["founding_case"]
+    print()
+    print(
+        f"(a) founding case {a['case']} (rtol {a['tolerance']:g}, "
+        f"{a['simulated_time_s']:.2f} s simulated)"
+    )
+    print(
+        f"    simulate(), fast engine    median of {a['repeats_fast']:3d}: "
+        f"{1e3 * a['simulate_median_s']:9.2f} ms"
+    )
+    print(
+        f"    fast engine alone          median of {a['repeats_fast']:3d}: "
+        f"{1e3 * a['fast_engine_median_s']:9.2f} ms   steps {a['fast_steps']} "
+        f"(rejected {a['fast_rejected_steps']})"
+    )
+    print(
+        f"    scipy engine (RK45) alone  median of {a['repeats_scipy']:3d}: "
+        f"{1e3 * a['scipy_engine_median_s']:9.2f} ms   steps {a['scipy_steps']}"
+    )
+    print(
+        f"    ratio scipy / fast: {a['ratio_scipy_over_fast_engine']:.1f} (engines), "
+        f"{a['ratio_scipy_over_fast_simulate']:.1f} (scipy engine / whole simulate())"
+    )
+    print()
+    print("(b)-(d) library coaches of 30 t, 250 km/h, max_time 120 s, fast engine alone")
+    header = (
+        f"{'n':>5} {'engine ms':>10} {'simulate ms':>12} {'sim. s':>7} {'stopped':>8} "
+        f"{'steps':>7} {'rejected':>9} {'ms/sim s':>9} {'us/sim s/veh':>13}"
+    )
+    print(header)
+    print("-" * len(header))
+    for r in report["scaling"]:
+        print(
+            f"{r['vehicles']:5d} {1e3 * r['engine_median_s']:10.1f} "
+            f"{1e3 * r['simulate_median_s']:12.1f} {r['simulated_time_s']:7.1f} "
+            f"{'yes' if r['stopped'] else 'no':>8} {r['steps']:7d} {r['rejected_steps']:9d} "
+            f"{1e3 * r['engine_s_per_simulated_s']:9.2f} "
+            f"{r['engine_us_per_simulated_s_per_vehicle']:13.1f}"
+        )
+    f = report["fit"]
+    print(
+        f"fitted exponent: time per simulated second ∝ n^{f['time_per_simulated_s']:.2f}; "
+        f"time per step ∝ n^{f['time_per_step']:.2f}; steps ∝ n^{f['steps']:.2f}"
+    )
+    print(
+        f"machine: {report['machine']['cpu_count']} cores, {report['machine']['processor']}, "
+        f"Python {report['machine']['python']}"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repeats, n ≤ 50")
+    parser.add_argument("--output", type=Path, default=HERE / "results.json")
+    args = parser.parse_args()
+    repeats, scipy_repeats = (5, 2) if args.quick else (21, 5)
+    sizes = TRAIN_SIZES[:3] if args.quick else TRAIN_SIZES
+    print("warming up and timing the founding case …", flush=True)
+    founding = founding_case(repeats, scipy_repeats)
+    print("timing trains of", ", ".join(map(str, sizes)), "vehicles …", flush=True)
+    rows = scaling(sizes, 5 if args.quick else 7)
+    for r in rows:
+        r["time_per_step_s"] = r["engine_median_s"] / r["steps"]
+    report = {
+        "machine": machine(),
+        "founding_case": founding,
+        "scaling": rows,
+        "fit": {
+            "time_per_simulated_s": fitted_exponent(rows, "engine_s_per_simulated_s"),
+            "time_per_step": fitted_exponent(rows, "time_per_step_s"),
+            "steps": fitted_exponent(rows, "steps"),
+        },
+    }
+    print_report(report)
+    args.output.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    print(f"written: {args.output}")
+
+
+if __name__ == "__main__":
+    main()
