@@ -14,7 +14,7 @@ import numpy as np
 from brakewave.components import Coupling, Vehicle
 from brakewave.physics import coupling as pc
 from brakewave.physics import motion as pm
-from brakewave.physics.brakes import brake_gain, cylinder_area, filling_table
+from brakewave.physics.brakes import brake_gain, brake_onset_times, cylinder_area, filling_table
 from brakewave.physics.resistance import resistance_coefficients
 from brakewave.scenario import Scenario
 
@@ -45,6 +45,7 @@ class Problem:
     max_steps: int
     diagram_end: FloatArray
     first_phase_end: FloatArray
+    corners: FloatArray
 
     @property
     def inertia(self) -> FloatArray:
@@ -189,7 +190,17 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
         max_steps=scenario.solver.max_steps,
         diagram_end=diagram_end,
         first_phase_end=first_phase_end,
+        corners=_corners(veh, fill_t, fill_f, fill_n),
     )
+
+
+def _corners(veh, fill_t, fill_f, fill_n) -> FloatArray:
+    """Times at which a brake force has a corner (sorted): the breakpoints of every filling
+    diagram and the instant each brake force starts. The engines end a step on each, so that
+    no step straddles a kink of the right-hand side."""
+    times = [veh[i, pm.V_START] + fill_t[i, : fill_n[i]] for i in range(veh.shape[0])]
+    onset = brake_onset_times(veh, fill_t, fill_f, fill_n)
+    return np.unique(np.concatenate([*times, onset[np.isfinite(onset)]]))
 
 
 def _first_phase_duration(vehicle: Vehicle, times: FloatArray, count: int) -> float:

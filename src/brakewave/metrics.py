@@ -9,7 +9,7 @@ import numpy as np
 
 from brakewave.assembly import Problem
 from brakewave.engines.common import RawSolution
-from brakewave.physics import motion as pm
+from brakewave.physics.brakes import brake_onset_times
 from brakewave.physics.coupling import coupling_stored_energy
 
 __all__ = ["Metrics", "brake_effective_times", "compute_metrics", "energy_audit"]
@@ -36,27 +36,8 @@ class Metrics:
 
 
 def brake_effective_times(problem: Problem) -> np.ndarray:
-    """Time at which each vehicle's brake force becomes positive [s]: when the cylinder force
-    first exceeds the return spring and slack regulator (NaN for a vehicle that never brakes).
-    """
-    out = np.full(problem.n, np.nan)
-    for i in range(problem.n):
-        row = problem.veh[i]
-        if row[pm.V_AREA] <= 0.0 or row[pm.V_GAIN] <= 0.0 or row[pm.V_FRICTION] <= 0.0:
-            continue
-        threshold = row[pm.V_OPPOSING] / (row[pm.V_AREA] * row[pm.V_PMAX])
-        count = problem.fill_n[i]
-        times, fractions = problem.fill_t[i, :count], problem.fill_f[i, :count]
-        above = np.nonzero(fractions > threshold)[0]
-        if above.size == 0:
-            continue
-        k = above[0]
-        if k == 0:
-            out[i] = row[pm.V_START]
-            continue
-        w = (threshold - fractions[k - 1]) / (fractions[k] - fractions[k - 1])
-        out[i] = row[pm.V_START] + times[k - 1] + w * (times[k] - times[k - 1])
-    return out
+    """Time at which each vehicle's brake force becomes positive [s] (NaN if never)."""
+    return brake_onset_times(problem.veh, problem.fill_t, problem.fill_f, problem.fill_n)
 
 
 def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
@@ -97,8 +78,31 @@ def _position_at(raw: RawSolution, time: float, n: int) -> np.ndarray:
     return np.array([np.interp(time, raw.t, positions[:, i]) for i in range(n)])
 
 
+def _peaks(raw: RawSolution, coupling_force: np.ndarray):
+    """Peaks of the engine (every accepted step and between steps), raised where an output
+    sample (interpolated inside a step) exceeds them, so the peaks bound the histories."""
+    peaks = []
+    for best, when, values in (
+        (raw.max_compression, raw.max_compression_time, coupling_force),
+        (raw.max_tension, raw.max_tension_time, -coupling_force),
+    ):
+        best, when = best.copy(), when.copy()
+        if values.shape[1]:
+            k = np.argmax(values, axis=0)
+            top = values[k, np.arange(values.shape[1])]
+            better = top > best
+            best[better] = top[better]
+            when[better] = raw.t[k][better]
+        peaks += [best, when]
+    return peaks
+
+
 def compute_metrics(
-    problem: Problem, raw: RawSolution, acceleration: np.ndarray, command_time: float
+    problem: Problem,
+    raw: RawSolution,
+    acceleration: np.ndarray,
+    coupling_force: np.ndarray,
+    command_time: float,
 ) -> Metrics:
     """All metrics of a run; distances and times are counted from the brake command."""
     n = problem.n
@@ -112,16 +116,17 @@ def compute_metrics(
         stopping_distance = float(vehicle_distance[0])
     else:
         stopping_time = stopping_distance = float("nan")
+    max_c, max_c_t, max_t, max_t_t = _peaks(raw, coupling_force)
     return Metrics(
         stopped=stopped,
         stopping_distance=stopping_distance,
         stopping_time=stopping_time,
         vehicle_stopping_distance=vehicle_distance,
         vehicle_stopping_time=vehicle_time,
-        max_compression=raw.max_compression,
-        max_compression_time=raw.max_compression_time,
-        max_tension=raw.max_tension,
-        max_tension_time=raw.max_tension_time,
+        max_compression=max_c,
+        max_compression_time=max_c_t,
+        max_tension=max_t,
+        max_tension_time=max_t_t,
         first_phase_end_time=problem.first_phase_end,
         brake_effective_time=brake_effective_times(problem),
         all_forces_equal_time=float(np.max(problem.diagram_end)),

@@ -115,7 +115,7 @@ def _build_result(
     position = raw.y[:, :1] + np.concatenate(
         [np.zeros((raw.t.size, 1)), np.cumsum(deflection, axis=1)], axis=1
     )
-    metrics = compute_metrics(problem, raw, acceleration, scenario.brake_command.time)
+    metrics = compute_metrics(problem, raw, acceleration, coupling, scenario.brake_command.time)
     stats = SolverStats(
         accepted_steps=raw.accepted_steps,
         rejected_steps=raw.rejected_steps,

@@ -48,8 +48,8 @@ class Distributor(Component):
     cylinder pressure rises quickly to ``first_phase_fraction`` of ``max_pressure`` within
     ``first_phase_time`` (the *first phase*), then to ``max_pressure`` at ``filling_time`` and
     stays there. ``shape = "exponential"`` replaces the second, linear rise by
-    the exponential ``1 − exp(−3τ/τ_f)`` (physics.md §1.4: 95 % at τ_f), normalised so that
-    the diagram reaches ``max_pressure`` exactly at ``filling_time``. A
+    the exponential ``1 − exp(−3τ/τ_f)``, which reaches 95 % of the rise at ``filling_time``
+    (the UIC definition of the filling time, physics.md §1.3–1.4). A
     ``table`` replaces the parameterised diagram altogether.
     """
 
@@ -84,8 +84,8 @@ class Distributor(Component):
         4.0,
         gt=0.0,
         le=120.0,
-        description="Time from the distributor's start to max_pressure [s]; 4 s, position P "
-        "(physics.md §1.3, 3–5 s to 95 %).",
+        description="Time from the distributor's start to max_pressure (to 95 % for the "
+        "exponential shape) [s]; 4 s, position P (physics.md §1.3, 3–5 s).",
     )
     shape: Literal["linear", "exponential"] = Field(
         "linear", description="Shape of the rise after the first phase."

@@ -237,8 +237,11 @@ def integrate(
     rtol,
     output_step,
     max_steps,
+    corners,
 ):
-    """Integrate the train from (t0, y0) until it stops or ``t_end``; see the module doc."""
+    """Integrate the train from (t0, y0) until it stops or ``t_end``; see the module doc.
+    No step crosses one of the sorted ``corners`` (kinks of the brake forces in time)."""
+    corner = 0
     m = y0.shape[0]
     n_c = n - 1
     k = np.zeros((7, m))
@@ -309,6 +312,10 @@ def integrate(
             status = 2
             break
         h = min(h, t_end - t)
+        while corner < corners.shape[0] and corners[corner] <= t + 1e-12 * max(1.0, abs(t)):
+            corner += 1
+        if corner < corners.shape[0]:
+            h = min(h, corners[corner] - t)
         if h < 1e-12 * max(1.0, abs(t)):
             status = 3
             break
@@ -544,6 +551,7 @@ def run(problem) -> RawSolution:
         p.rtol,
         p.output_step,
         p.max_steps,
+        p.corners,
     )
     return RawSolution(
         t=t,

@@ -161,9 +161,11 @@ def run(problem) -> RawSolution:
     accepted = nfev = 0
     status = 1
     while t < p.t_end:
+        ahead = p.corners[p.corners > t + 1e-12 * max(1.0, abs(t))]
+        t_bound = min(p.t_end, ahead[0]) if ahead.size else p.t_end
         sol = solve_ivp(
             train.rhs,
-            (t, p.t_end),
+            (t, t_bound),
             y,
             method="RK45",
             rtol=p.rtol,
@@ -185,6 +187,8 @@ def run(problem) -> RawSolution:
         peaks.update(sol.t, train.forces(sol.t, sol.y))
         _interior_peaks(sol, n, p.cpl, peaks)
         t, y = t_stop, sol.y[:, -1].copy()
+        if sol.status == 0 and t_bound < p.t_end:
+            continue  # a corner of the brake forces: restart the integration on it
         if sol.status != 1:
             status = 1 if sol.status == 0 else 3
             break

@@ -1,0 +1,57 @@
+"""Running resistance laws (brakewave.physics.resistance)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.testing import assert_allclose
+
+from brakewave.components import Davis, NoResistance, Specific
+from brakewave.physics.resistance import GRAVITY, resistance_coefficients, running_resistance
+
+
+def test_gravity_is_standard():
+    assert GRAVITY == 9.80665  # CGPM 1901, exact by definition
+
+
+def test_running_resistance_formula():
+    for v in (0.0, 10.0, 69.4):
+        expected = 1000.0 + 20.0 * v + 5.0 * (v + 4.0) ** 2
+        # Same quadratic: rounding only.
+        assert_allclose(running_resistance(v, 1000.0, 20.0, 5.0, 4.0), expected, rtol=1e-14)
+
+
+def test_none_law_is_zero():
+    assert resistance_coefficients(NoResistance(), 30e3) == (0.0, 0.0, 0.0, 0.0)
+
+
+def test_davis_coefficients_are_copied():
+    law = Davis(a=2943.0, b=12.0, c=6.48, headwind=15 / 3.6)
+    assert resistance_coefficients(law, 120e3) == (2943.0, 12.0, 6.48, 15 / 3.6)
+
+
+def test_davis_from_unit_strings():
+    law = Davis(a="2.943 kN", c="6.48 N*s^2/m^2", headwind="15 km/h")
+    # Unit conversion by pint: rounding only.
+    assert_allclose(resistance_coefficients(law, 1.0), (2943.0, 0.0, 6.48, 15 / 3.6), rtol=1e-12)
+
+
+def test_specific_law_equals_its_formula():
+    """R = m g [f0 + f1 v/v00 + f2 ((v + Δv)/v00)²] (Wende 2003; physics.md §4.2)."""
+    law = Specific(f0=0.0019, f1=0.00025, f2=0.0024)
+    mass = 30e3
+    v00, dv = 100 / 3.6, 15 / 3.6
+    a, b, c, headwind = resistance_coefficients(law, mass)
+    assert headwind == dv
+    for v in np.linspace(0, 70, 8):
+        expected = mass * GRAVITY * (0.0019 + 0.00025 * v / v00 + 0.0024 * ((v + dv) / v00) ** 2)
+        # Rearranged polynomial: a few ulps.
+        assert_allclose(running_resistance(v, a, b, c, headwind), expected, rtol=1e-12)
+
+
+def test_specific_resistance_of_the_seed_coach_at_250_kmh():
+    """Sauthoff coach of 30 t at 250 km/h: r = 1.9 + 0.25·2.5 + 2.4·(265/100)² ≈ 19.38 N/kN."""
+    law = Specific(f0=0.0019, f1=0.00025, f2=0.0024)
+    a, b, c, dv = resistance_coefficients(law, 30e3)
+    r = running_resistance(250 / 3.6, a, b, c, dv) / (30e3 * GRAVITY) * 1000
+    # Hand arithmetic printed to 4 digits.
+    assert_allclose(r, 1.9 + 0.625 + 2.4 * 2.65**2, rtol=1e-12)

@@ -1,0 +1,229 @@
+"""Validated parameter objects (brakewave.components, Train, Scenario): ranges and checks."""
+
+from __future__ import annotations
+
+import pydantic
+import pytest
+
+from brakewave.components import (
+    Coupling,
+    CouplingSide,
+    Davis,
+    DiscBrake,
+    Distributor,
+    FillingTable,
+    GradientProfile,
+    Specific,
+    Track,
+    Vehicle,
+)
+from brakewave.scenario import BrakeCommand, Scenario, SolverSettings
+from brakewave.train import Train
+
+SIDE = dict(
+    preload=60e3,
+    precompression=0.002,
+    stiffness_1=1.46e6,
+    inflection_stroke=0.132,
+    stiffness_2=8.52e6,
+    stroke=0.22,
+    energy_absorption=0.6,
+)
+
+Invalid = pydantic.ValidationError
+
+
+def test_validation_errors_are_value_errors():
+    assert issubclass(Invalid, ValueError)
+
+
+@pytest.mark.parametrize("mass", [-1.0, 0.0, 2e6, "-30 t"])
+def test_vehicle_mass_range(mass):
+    with pytest.raises(Invalid, match="mass"):
+        Vehicle(mass=mass)
+
+
+def test_vehicle_accepts_units_and_stores_si():
+    v = Vehicle(mass="30 t", load="2 t", length="26 m")
+    assert (v.mass, v.load, v.mass_total, v.length) == (30e3, 2e3, 32e3, 26.0)
+
+
+def test_unknown_key_is_rejected():
+    with pytest.raises(Invalid, match="mas"):
+        Vehicle(mass=1e4, mas=3)
+
+
+def test_components_are_frozen():
+    v = Vehicle(mass=1e4)
+    with pytest.raises(Invalid):
+        v.mass = 2e4
+
+
+@pytest.mark.parametrize("beta", [-0.1, 1.0, 1.5, "120 %"])
+def test_energy_absorption_range(beta):
+    with pytest.raises(Invalid, match="energy_absorption"):
+        CouplingSide(**(SIDE | {"energy_absorption": beta}))
+
+
+def test_energy_absorption_accepts_percent():
+    assert CouplingSide(**(SIDE | {"energy_absorption": "60 %"})).energy_absorption == 0.6
+
+
+@pytest.mark.parametrize(
+    "strokes",
+    [
+        dict(precompression=0.2, inflection_stroke=0.132, stroke=0.22),
+        dict(precompression=0.002, inflection_stroke=0.3, stroke=0.22),
+        dict(precompression=0.002, inflection_stroke=0.22, stroke=0.22),
+        dict(precompression=0.05, inflection_stroke=0.05, stroke=0.22),
+    ],
+)
+def test_stroke_order(strokes):
+    with pytest.raises(Invalid):
+        CouplingSide(**(SIDE | strokes))
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("preload", -1.0),
+        ("stiffness_1", -5.0),
+        ("stiffness_2", 2e9),
+        ("precompression", 0.0),
+        ("slack", -0.01),
+        ("solid_stiffness", 0.0),
+    ],
+)
+def test_coupling_side_ranges(field, value):
+    with pytest.raises(Invalid, match=field):
+        CouplingSide(**(SIDE | {field: value}))
+
+
+def test_coupling_ranges():
+    side = CouplingSide(**SIDE)
+    with pytest.raises(Invalid, match="damping"):
+        Coupling(buffers=side, draw_gear=side, damping=-1.0)
+    with pytest.raises(Invalid, match="transition_stroke"):
+        Coupling(buffers=side, draw_gear=side, transition_stroke=0.0)
+    with pytest.raises(Invalid, match="draw_gear"):
+        Coupling(buffers=side)
+
+
+def test_disc_brake_defaults_are_the_seed_values():
+    b = DiscBrake()
+    assert (
+        b.cylinder_diameter,
+        b.cylinder_count,
+        b.return_spring_force,
+        b.slack_adjuster_force,
+        b.rigging_ratio,
+        b.rigging_efficiency,
+        b.mean_friction_radius,
+        b.wheel_diameter,
+        b.pad_friction,
+    ) == (0.245, 8, 1000.0, 1200.0, 2.1, 0.9, 0.25, 0.92, 0.35)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [
+        ("pad_friction", 0.0),
+        ("pad_friction", 1.2),
+        ("rigging_efficiency", 1.1),
+        ("cylinder_count", 0),
+        ("cylinder_diameter", -0.2),
+        ("return_spring_force", -1.0),
+    ],
+)
+def test_disc_brake_ranges(field, value):
+    with pytest.raises(Invalid, match=field):
+        DiscBrake(**{field: value})
+
+
+def test_friction_radius_within_wheel():
+    with pytest.raises(Invalid, match="mean_friction_radius"):
+        DiscBrake(mean_friction_radius=0.5, wheel_diameter=0.92)
+
+
+def test_distributor_checks():
+    assert Distributor(max_pressure="3.8 bar").max_pressure == 3.8e5
+    with pytest.raises(Invalid, match="first_phase_time"):
+        Distributor(first_phase_time=5.0, filling_time=4.0)
+    with pytest.raises(Invalid, match="first_phase_fraction"):
+        Distributor(first_phase_fraction=1.0)
+    with pytest.raises(Invalid, match="max_pressure"):
+        Distributor(max_pressure=-1.0)
+    with pytest.raises(Invalid, match="shape"):
+        Distributor(shape="cubic")
+
+
+@pytest.mark.parametrize(
+    ("time", "fraction", "match"),
+    [
+        ([0.0, 1.0, 2.0], [0.0, 1.0], "same length"),
+        ([0.1, 1.0], [0.0, 1.0], "first time"),
+        ([0.0, 1.0, 1.0], [0.0, 0.5, 1.0], "increase strictly"),
+        ([0.0, 1.0], [0.0, 1.2], r"\[0, 1\]"),
+        ([0.0], [0.0], "time"),
+    ],
+)
+def test_filling_table_checks(time, fraction, match):
+    with pytest.raises(Invalid, match=match):
+        FillingTable(time=time, pressure_fraction=fraction)
+
+
+def test_resistance_ranges():
+    with pytest.raises(Invalid, match="a"):
+        Davis(a=-1.0)
+    with pytest.raises(Invalid, match="f0"):
+        Specific(f0=0.2)
+    with pytest.raises(Invalid):
+        Vehicle(mass=1e4, resistance={"law": "magic"})
+
+
+def test_track_checks():
+    with pytest.raises(Invalid, match="gradient"):
+        Track(gradient=0.2)
+    assert Track(gradient="5 permille").gradient == 0.005
+    with pytest.raises(Invalid, match="increase strictly"):
+        GradientProfile(position=[0.0, 0.0], gradient=[0.0, 0.01])
+    with pytest.raises(Invalid, match="100"):
+        GradientProfile(position=[0.0, 10.0], gradient=[0.0, 0.5])
+    with pytest.raises(Invalid, match="same length"):
+        GradientProfile(position=[0.0, 10.0], gradient=[0.0])
+
+
+def test_train_needs_n_minus_1_couplings():
+    side = CouplingSide(**SIDE)
+    c = Coupling(buffers=side, draw_gear=side)
+    v = Vehicle(mass=3e4)
+    with pytest.raises(Invalid, match="needs 2 couplings"):
+        Train(vehicles=(v, v, v), couplings=(c,))
+    with pytest.raises(Invalid):
+        Train(vehicles=(), couplings=())
+    t = Train(vehicles=(v, v), couplings=(c,))
+    assert t.n_vehicles == 2 and t.length == 2 * v.length and t.mass == 6e4
+
+
+def test_scenario_checks():
+    train = Train(vehicles=(Vehicle(mass=3e4),))
+    with pytest.raises(Invalid, match="outside the train"):
+        Scenario(train=train, initial_speed=10.0, brake_command=BrakeCommand(position=2))
+    with pytest.raises(Invalid, match="initial_speed"):
+        Scenario(train=train, initial_speed=0.0)
+    with pytest.raises(Invalid, match="initial_speed"):
+        Scenario(train=train, initial_speed="600 km/h")
+    assert Scenario(train=train, initial_speed="250 km/h").initial_speed == 250 / 3.6
+    with pytest.raises(Invalid, match="propagation_speed"):
+        BrakeCommand(propagation_speed=0.0)
+
+
+def test_solver_settings_ranges():
+    with pytest.raises(Invalid, match="tolerance"):
+        SolverSettings(tolerance=0.1)
+    with pytest.raises(Invalid, match="tolerance"):
+        SolverSettings(tolerance=1e-13)
+    with pytest.raises(Invalid, match="engine"):
+        SolverSettings(engine="euler")
+    with pytest.raises(Invalid, match="max_steps"):
+        SolverSettings(max_steps=10)

@@ -1,0 +1,61 @@
+"""Unit strings become SI floats at the edges (brakewave.units)."""
+
+from __future__ import annotations
+
+import pytest
+from numpy.testing import assert_allclose
+
+from brakewave.units import UnitParseError, si_unit_label, to_si
+
+
+@pytest.mark.parametrize(
+    ("text", "unit", "expected"),
+    [
+        ("250 km/h", "m/s", 250 / 3.6),
+        ("3.8 bar", "Pa", 3.8e5),
+        ("245 mm", "m", 0.245),
+        ("30 t", "kg", 30e3),
+        ("1.2 kN", "N", 1200.0),
+        ("1.46 MN/m", "N/m", 1.46e6),
+        ("6.48 N*s^2/m^2", "N*s^2/m^2", 6.48),
+        ("60 %", "", 0.6),
+        ("5 permille", "", 0.005),
+        ("5 ‰", "", 0.005),
+        ("2 mm", "m", 0.002),
+        (" 15 km/h ", "m/s", 15 / 3.6),
+    ],
+)
+def test_conversions(text, unit, expected):
+    # pint's conversion factors are exact decimal ratios: rounding only.
+    assert_allclose(to_si(text, unit), expected, rtol=1e-12)
+
+
+def test_numbers_pass_through():
+    assert to_si(12.5, "m") == 12.5
+    assert to_si(3, "kg") == 3.0 and isinstance(to_si(3, "kg"), float)
+
+
+@pytest.mark.parametrize("bad", ["3 kg", "5 m"])
+def test_wrong_dimension(bad):
+    with pytest.raises(UnitParseError, match="wrong dimension"):
+        to_si(bad, "m" if bad == "3 kg" else "")
+
+
+@pytest.mark.parametrize("bad", [True, None, [1.0]])
+def test_non_quantities(bad):
+    with pytest.raises(UnitParseError):
+        to_si(bad, "m")
+
+
+def test_unparseable_string():
+    with pytest.raises(UnitParseError, match="cannot read"):
+        to_si("fast as lightning", "m/s")
+
+
+def test_unit_parse_error_is_a_value_error():
+    assert issubclass(UnitParseError, ValueError)
+
+
+def test_labels():
+    assert si_unit_label("") == "a dimensionless number"
+    assert si_unit_label("kg") == "kg"
