@@ -48,6 +48,20 @@ class Problem:
     corners: FloatArray
 
     @property
+    def model(self) -> tuple:
+        """The parameter arrays as the compiled force laws take them:
+        ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g)``."""
+        return (
+            self.veh,
+            self.fill_t,
+            self.fill_f,
+            self.fill_n,
+            self.cpl,
+            self.profile_x,
+            self.profile_g,
+        )
+
+    @property
     def inertia(self) -> FloatArray:
         """Inertial mass m_i (1 + ξ_i) of each vehicle [kg]."""
         return self.veh[:, pm.V_INERTIA]

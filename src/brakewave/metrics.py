@@ -9,8 +9,10 @@ import numpy as np
 
 from brakewave.assembly import Problem
 from brakewave.engines.common import RawSolution
+from brakewave.engines.peaks import raise_peaks
 from brakewave.physics.brakes import brake_onset_times
 from brakewave.physics.coupling import coupling_stored_energy
+from brakewave.physics.motion import vehicle_positions
 
 __all__ = ["Metrics", "brake_effective_times", "compute_metrics", "energy_audit"]
 
@@ -71,29 +73,17 @@ def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
 
 def _position_at(raw: RawSolution, time: float, n: int) -> np.ndarray:
     """Positions of all vehicles at ``time`` [m], interpolated between output samples."""
-    x_front = raw.y[:, 0]
-    positions = x_front[:, None] + np.concatenate(
-        [np.zeros((raw.y.shape[0], 1)), np.cumsum(raw.y[:, 1:n], axis=1)], axis=1
-    )
+    positions = vehicle_positions(raw.y, n)
     return np.array([np.interp(time, raw.t, positions[:, i]) for i in range(n)])
 
 
-def _peaks(raw: RawSolution, coupling_force: np.ndarray):
+def _peaks(raw: RawSolution, coupling_force: np.ndarray) -> np.ndarray:
     """Peaks of the engine (every accepted step and between steps), raised where an output
     sample (interpolated inside a step) exceeds them, so the peaks bound the histories."""
-    peaks = []
-    for best, when, values in (
-        (raw.max_compression, raw.max_compression_time, coupling_force),
-        (raw.max_tension, raw.max_tension_time, -coupling_force),
-    ):
-        best, when = best.copy(), when.copy()
-        if values.shape[1]:
-            k = np.argmax(values, axis=0)
-            top = values[k, np.arange(values.shape[1])]
-            better = top > best
-            best[better] = top[better]
-            when[better] = raw.t[k][better]
-        peaks += [best, when]
+    peaks = np.array(
+        [raw.max_compression, raw.max_compression_time, raw.max_tension, raw.max_tension_time]
+    )
+    raise_peaks(peaks, raw.t, coupling_force)
     return peaks
 
 

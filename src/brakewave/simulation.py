@@ -12,7 +12,7 @@ from brakewave.engines import RawSolution, get_engine
 from brakewave.engines.common import STATUS
 from brakewave.errors import IntegrationError, ScenarioError
 from brakewave.metrics import compute_metrics
-from brakewave.physics.motion import evaluate_samples
+from brakewave.physics.motion import evaluate_samples, vehicle_positions
 from brakewave.results import Result, SolverStats, provenance
 from brakewave.scenario import Scenario
 
@@ -97,24 +97,11 @@ def _build_result(
     scenario: Scenario, problem: Problem, raw: RawSolution, engine: str, wall: float
 ) -> Result:
     n = problem.n
-    acceleration, coupling, brake, pressure, _ = evaluate_samples(
-        raw.t,
-        raw.y,
-        raw.stuck.astype(np.int64),
-        raw.direction,
-        n,
-        problem.veh,
-        problem.fill_t,
-        problem.fill_f,
-        problem.fill_n,
-        problem.cpl,
-        problem.profile_x,
-        problem.profile_g,
-    )
+    stuck = raw.stuck.astype(np.int64)
+    samples = evaluate_samples(raw.t, raw.y, stuck, raw.direction, n, problem.model)
+    acceleration, coupling, brake, pressure, _ = samples
     deflection = raw.y[:, 1:n]
-    position = raw.y[:, :1] + np.concatenate(
-        [np.zeros((raw.t.size, 1)), np.cumsum(deflection, axis=1)], axis=1
-    )
+    position = vehicle_positions(raw.y, n)
     metrics = compute_metrics(problem, raw, acceleration, coupling, scenario.brake_command.time)
     stats = SolverStats(
         accepted_steps=raw.accepted_steps,

@@ -183,20 +183,8 @@ def _simultaneous(problem, friction=None):
 
 
 def _peak_force(problem, raw):
-    _, cf, *_ = evaluate_samples(
-        raw.t,
-        raw.y,
-        raw.stuck.astype(np.int64),
-        raw.direction,
-        problem.n,
-        problem.veh,
-        problem.fill_t,
-        problem.fill_f,
-        problem.fill_n,
-        problem.cpl,
-        problem.profile_x,
-        problem.profile_g,
-    )
+    stuck = raw.stuck.astype(np.int64)
+    _, cf, *_ = evaluate_samples(raw.t, raw.y, stuck, raw.direction, problem.n, problem.model)
     return max(np.abs(cf).max(), raw.max_compression.max(), raw.max_tension.max())
 
 

@@ -14,8 +14,22 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from brakewave.engines.common import RawSolution
+from brakewave.engines.peaks import (
+    COMPRESSION,
+    COMPRESSION_TIME,
+    TENSION,
+    TENSION_TIME,
+    raise_peaks,
+    record_peak,
+)
 from brakewave.physics.coupling import coupling_force
-from brakewave.physics.motion import evaluate_forces, evaluate_samples, holding_margin, train_rhs
+from brakewave.physics.motion import (
+    evaluate_forces,
+    evaluate_samples,
+    force_buffers,
+    holding_margin,
+    train_rhs,
+)
 
 __all__ = ["run"]
 
@@ -29,35 +43,15 @@ class _Train:
         self.stuck = np.zeros(n, np.int64)
         self.direction = np.ones(n)
         self.dydt = np.zeros((1, problem.y0.size))
-        self.cf = np.zeros(max(n - 1, 1))
-        self.bf = np.zeros(n)
-        self.pf = np.zeros(n)
-        self.gf = np.zeros(n)
-
-    def _args(self):
-        p = self.p
-        return (p.veh, p.fill_t, p.fill_f, p.fill_n, p.cpl, p.profile_x, p.profile_g)
+        self.out = force_buffers(n)
 
     def rhs(self, t, y):
-        train_rhs(
-            t,
-            y,
-            self.p.n,
-            self.stuck,
-            self.direction,
-            *self._args(),
-            self.dydt,
-            0,
-            self.cf,
-            self.bf,
-            self.pf,
-            self.gf,
-        )
+        train_rhs(t, y, self.p.n, self.stuck, self.direction, self.p.model, self.dydt, 0, self.out)
         return self.dydt[0].copy()
 
     def margin(self, t, y, i):
-        evaluate_forces(t, y, self.p.n, *self._args(), self.cf, self.bf, self.pf, self.gf)
-        return holding_margin(i, self.p.n, self.cf, self.bf, self.gf)
+        evaluate_forces(t, y, self.p.n, self.p.model, self.out)
+        return holding_margin(i, self.p.n, self.out)
 
     def events(self):
         n = self.p.n
@@ -82,9 +76,8 @@ class _Train:
         k = t.size
         stuck = np.repeat(self.stuck[None, :], k, axis=0)
         direction = np.repeat(self.direction[None, :], k, axis=0)
-        return evaluate_samples(
-            t, np.ascontiguousarray(y.T), stuck, direction, self.p.n, *self._args()
-        )[1]
+        y_rows = np.ascontiguousarray(y.T)
+        return evaluate_samples(t, y_rows, stuck, direction, self.p.n, self.p.model)[1]
 
 
 def _interior_peaks(sol, n, cpl, peaks) -> None:
@@ -100,35 +93,7 @@ def _interior_peaks(sol, n, cpl, peaks) -> None:
 
         when = brentq(rate, sol.t[k], sol.t[k + 1], xtol=1e-12)
         state = sol.sol(when)
-        force = coupling_force(state[1 + j], 0.0, state[2 * n + j], cpl, j)
-        peaks.update(np.array([when]), np.full((1, n - 1), np.nan), j, force)
-
-
-class _Peaks:
-    def __init__(self, n_c: int) -> None:
-        self.max_c = np.zeros(n_c)
-        self.max_c_t = np.zeros(n_c)
-        self.max_t = np.zeros(n_c)
-        self.max_t_t = np.zeros(n_c)
-
-    def update(self, t, forces, j=None, force=None):
-        if j is not None:  # a single coupling's force at one instant
-            if force > self.max_c[j]:
-                self.max_c[j], self.max_c_t[j] = force, t[0]
-            if -force > self.max_t[j]:
-                self.max_t[j], self.max_t_t[j] = -force, t[0]
-            return
-        if forces.shape[1] == 0:
-            return
-        for values, best, when in (
-            (forces, self.max_c, self.max_c_t),
-            (-forces, self.max_t, self.max_t_t),
-        ):
-            k = np.argmax(values, axis=0)
-            top = values[k, np.arange(values.shape[1])]
-            better = top > best
-            best[better] = top[better]
-            when[better] = t[k][better]
+        record_peak(peaks, j, coupling_force(state[1 + j], 0.0, state[2 * n + j], cpl, j), when)
 
 
 def _switch_mode(train: _Train, index: int, t: float, y: np.ndarray, stop_time) -> None:
@@ -153,7 +118,7 @@ def run(problem) -> RawSolution:
     p = problem
     n = p.n
     train = _Train(p)
-    peaks = _Peaks(n - 1)
+    peaks = np.zeros((4, n - 1))
     stop_time = np.full(n, np.nan)
     t, y = p.t0, p.y0.copy()
     samples_t, samples_y, samples_s, samples_d = [], [], [], []
@@ -184,7 +149,7 @@ def run(problem) -> RawSolution:
             samples_s.append(np.repeat(train.stuck[None, :], out_times.size, axis=0))
             samples_d.append(np.repeat(train.direction[None, :], out_times.size, axis=0))
             next_out += out_times.size
-        peaks.update(sol.t, train.forces(sol.t, sol.y))
+        raise_peaks(peaks, sol.t, train.forces(sol.t, sol.y))
         _interior_peaks(sol, n, p.cpl, peaks)
         t, y = t_stop, sol.y[:, -1].copy()
         if sol.status == 0 and t_bound < p.t_end:
@@ -198,7 +163,7 @@ def run(problem) -> RawSolution:
         for i in range(n):  # a release elsewhere can fall on the same instant
             if train.stuck[i] and train.margin(t, y, i)[1] < 0.0:
                 _switch_mode(train, i, t, y, stop_time)
-        peaks.update(np.array([t]), train.forces(np.array([t]), y[:, None]))
+        raise_peaks(peaks, np.array([t]), train.forces(np.array([t]), y[:, None]))
         if train.stuck.all():
             status = 0
             break
@@ -213,10 +178,10 @@ def run(problem) -> RawSolution:
         y=np.concatenate(samples_y)[keep],
         stuck=np.concatenate(samples_s)[keep].astype(bool),
         direction=np.concatenate(samples_d)[keep],
-        max_compression=peaks.max_c,
-        max_compression_time=peaks.max_c_t,
-        max_tension=peaks.max_t,
-        max_tension_time=peaks.max_t_t,
+        max_compression=peaks[COMPRESSION],
+        max_compression_time=peaks[COMPRESSION_TIME],
+        max_tension=peaks[TENSION],
+        max_tension_time=peaks[TENSION_TIME],
         stop_time=stop_time,
         status=status,
         accepted_steps=accepted,

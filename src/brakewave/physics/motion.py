@@ -36,15 +36,26 @@ __all__ = [
     "N_VEHICLE_PARAMS",
     "evaluate_forces",
     "evaluate_samples",
+    "force_buffers",
+    "forces_kernel",
     "holding_margin",
+    "rhs_kernel",
     "state_size",
     "train_rhs",
+    "vehicle_positions",
 ]
 
 # Column layout of one vehicle's parameter row (assembly.py fills it).
 V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = range(8)
 V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
 N_VEHICLE_PARAMS = 13
+
+
+def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
+    """Distance covered by every vehicle [m], shape (k, n), from states of shape (k, m):
+    ``x_i = x_1 + Σ_(j<i) d_j``."""
+    deflections = np.cumsum(states[:, 1:n], axis=1)
+    return states[:, :1] + np.concatenate([np.zeros((states.shape[0], 1)), deflections], axis=1)
 
 
 @njit(cache=True, error_model="numpy")
@@ -63,7 +74,7 @@ def _gradient_at(position, profile_x, profile_g):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def evaluate_forces(
+def forces_kernel(
     t,
     y,
     n,
@@ -81,9 +92,12 @@ def evaluate_forces(
 ):
     """Coupling forces, brake forces, cylinder pressures and gravity forces at (t, y).
 
-    Fills ``coupling_out`` (n − 1) [N], ``brake_out`` (n) [N, magnitude], ``pressure_out`` (n)
-    [Pa] and ``gravity_out`` (n) [N, positive = retarding]. Parameter rows are addressed by
-    index (no array views in the compiled inner loop).
+    Fills the buffers with the coupling forces (n − 1) [N], brake forces (n) [N, magnitude],
+    cylinder pressures (n) [Pa] and gravity forces (n) [N, positive = retarding]. Parameter
+    rows are addressed by index (no array views in the compiled inner loop). The parameter
+    arrays are those of :attr:`brakewave.assembly.Problem.model`; :func:`evaluate_forces` is
+    the same with them (and the buffers) as tuples. The arrays are passed one by one on the
+    integrator's hot path because numba's code is about 10 % faster that way.
     """
     for j in range(n - 1):
         d_rate = y[n + j + 1] - y[n + j]
@@ -107,7 +121,7 @@ def evaluate_forces(
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def train_rhs(
+def rhs_kernel(
     t,
     y,
     n,
@@ -131,9 +145,10 @@ def train_rhs(
     ``stage`` of the 2-D array ``dydt``.
 
     ``stuck[i]`` is 1 for a vehicle held at standstill, ``direction[i]`` = ±1 the sign of its
-    motion otherwise. The force buffers are filled as in :func:`evaluate_forces`.
+    motion otherwise. The arrays are as in :func:`forces_kernel`, which fills the buffers;
+    :func:`train_rhs` is the same with tuples.
     """
-    evaluate_forces(
+    forces_kernel(
         t,
         y,
         n,
@@ -181,61 +196,65 @@ def train_rhs(
     dydt[stage, 4 * n + 1] = coupling_power
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def evaluate_forces(t, y, n, model, out):
+    """:func:`forces_kernel` with the parameter arrays as the tuple ``model`` =
+    ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g)``
+    (:attr:`brakewave.assembly.Problem.model`) and the buffers as the tuple ``out`` =
+    ``(coupling, brake, pressure, gravity)`` (:func:`force_buffers`)."""
+    veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g = model
+    cf, bf, pf, gf = out
+    forces_kernel(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, cf, bf, pf, gf)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
+    """:func:`rhs_kernel` with the tuples of :func:`evaluate_forces`."""
+    veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g = model
+    cf, bf, pf, gf = out
+    rhs_kernel(
+        t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
+        dydt, stage, cf, bf, pf, gf
+    )  # fmt: skip
+
+
 @njit(cache=True, error_model="numpy")
-def holding_margin(i, n, coupling_force_values, brake_out, gravity_out):
+def holding_margin(i, n, out):
     """Net non-brake force on vehicle i [N] (positive forward) for a vehicle at standstill,
-    and whether its brake can hold it: returns (net force, brake force − |net force|)."""
+    and whether its brake can hold it: returns (net force, brake force − |net force|).
+    ``out`` holds the forces of :func:`evaluate_forces` at the current state."""
+    coupling_out, brake_out, _, gravity_out = out
     net = -gravity_out[i]
     if i < n - 1:
-        net += coupling_force_values[i]
+        net += coupling_out[i]
     if i > 0:
-        net -= coupling_force_values[i - 1]
+        net -= coupling_out[i - 1]
     return net, brake_out[i] - abs(net)
 
 
 @njit(cache=True, error_model="numpy")
-def evaluate_samples(
-    t, y, stuck, direction, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g
-):
+def force_buffers(n):
+    """Empty force buffers ``(coupling, brake, pressure, gravity)`` for a train of ``n``."""
+    return (np.zeros(max(n - 1, 1)), np.zeros(n), np.zeros(n), np.zeros(n))
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate_samples(t, y, stuck, direction, n, model):
     """Accelerations, coupling forces, brake forces, cylinder pressures and gravity forces at
     each output sample (rows of ``y``), from the same right-hand side the engines integrate."""
     nt = t.shape[0]
-    m = y.shape[1]
-    n_c = max(n - 1, 1)
     acceleration = np.zeros((nt, n))
-    coupling = np.zeros((nt, n_c))
+    coupling = np.zeros((nt, max(n - 1, 1)))
     brake = np.zeros((nt, n))
     pressure = np.zeros((nt, n))
     gravity = np.zeros((nt, n))
-    dydt = np.zeros((1, m))
-    cf = np.zeros(n_c)
-    bf = np.zeros(n)
-    pf = np.zeros(n)
-    gf = np.zeros(n)
+    dydt = np.zeros((1, y.shape[1]))
+    out = force_buffers(n)
     for k in range(nt):
-        train_rhs(
-            t[k],
-            y[k],
-            n,
-            stuck[k],
-            direction[k],
-            veh,
-            fill_t,
-            fill_f,
-            fill_n,
-            cpl,
-            profile_x,
-            profile_g,
-            dydt,
-            0,
-            cf,
-            bf,
-            pf,
-            gf,
-        )
+        train_rhs(t[k], y[k], n, stuck[k], direction[k], model, dydt, 0, out)
         acceleration[k] = dydt[0, n : 2 * n]
-        coupling[k] = cf
-        brake[k] = bf
-        pressure[k] = pf
-        gravity[k] = gf
+        coupling[k] = out[0]
+        brake[k] = out[1]
+        pressure[k] = out[2]
+        gravity[k] = out[3]
     return acceleration, coupling[:, : n - 1], brake, pressure, gravity

@@ -43,27 +43,9 @@ def _rhs(p, t, y, stuck=None, direction=None):
     stuck = np.zeros(n, np.int64) if stuck is None else stuck
     direction = np.ones(n) if direction is None else direction
     dydt = np.zeros((1, y.size))
-    cf, bf, pf, gf = np.zeros(max(n - 1, 1)), np.zeros(n), np.zeros(n), np.zeros(n)
-    pm.train_rhs(
-        t,
-        y,
-        n,
-        stuck,
-        direction,
-        p.veh,
-        p.fill_t,
-        p.fill_f,
-        p.fill_n,
-        p.cpl,
-        p.profile_x,
-        p.profile_g,
-        dydt,
-        0,
-        cf,
-        bf,
-        pf,
-        gf,
-    )
+    out = pm.force_buffers(n)
+    cf, bf, pf, gf = out
+    pm.train_rhs(t, y, n, stuck, direction, p.model, dydt, 0, out)
     return dydt[0], cf[: n - 1], bf, pf, gf
 
 
@@ -173,10 +155,11 @@ def test_holding_margin(problem):
     cf = np.array([12e3, -4e3])
     bf = np.array([40e3, 10e3, 3e3])
     gf = np.array([1e3, 2e3, 3e3])
-    net, margin = pm.holding_margin(1, n, cf, bf, gf)
+    out = (cf, bf, np.zeros(3), gf)
+    net, margin = pm.holding_margin(1, n, out)
     assert net == -2e3 + (-4e3) - 12e3
     assert margin == 10e3 - 18e3
-    net, margin = pm.holding_margin(0, n, cf, bf, gf)
+    net, margin = pm.holding_margin(0, n, out)
     assert (net, margin) == (12e3 - 1e3, 40e3 - 11e3)
 
 
@@ -199,20 +182,7 @@ def test_evaluate_samples_matches_train_rhs(problem):
     ts = np.array([0.5, 2.0, 6.0])
     stuck = np.zeros((3, n), np.int64)
     direction = np.ones((3, n))
-    acc, cpl, brake, pressure, gravity = pm.evaluate_samples(
-        ts,
-        ys,
-        stuck,
-        direction,
-        n,
-        p.veh,
-        p.fill_t,
-        p.fill_f,
-        p.fill_n,
-        p.cpl,
-        p.profile_x,
-        p.profile_g,
-    )
+    acc, cpl, brake, pressure, gravity = pm.evaluate_samples(ts, ys, stuck, direction, n, p.model)
     assert acc.shape == (3, n) and cpl.shape == (3, n - 1)
     for k in range(3):
         dydt, cf, bf, pf, gf = _rhs(p, ts[k], ys[k])

@@ -1,0 +1,49 @@
+"""Peak coupling forces, shared by the engines and the metrics.
+
+Peaks live in one array of shape (4, n − 1): rows ``COMPRESSION`` [N], ``COMPRESSION_TIME``
+[s], ``TENSION`` [N, magnitude] and ``TENSION_TIME`` [s], one column per coupling.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "COMPRESSION",
+    "COMPRESSION_TIME",
+    "TENSION",
+    "TENSION_TIME",
+    "raise_peaks",
+    "record_peak",
+]
+
+COMPRESSION, COMPRESSION_TIME, TENSION, TENSION_TIME = range(4)
+
+
+@njit(cache=True, error_model="numpy")
+def record_peak(peaks, j, force, when):
+    """Raise coupling j's compression or tension peak to ``force`` [N] found at ``when`` [s]."""
+    if force > peaks[COMPRESSION, j]:
+        peaks[COMPRESSION, j] = force
+        peaks[COMPRESSION_TIME, j] = when
+    if -force > peaks[TENSION, j]:
+        peaks[TENSION, j] = -force
+        peaks[TENSION_TIME, j] = when
+
+
+def raise_peaks(peaks: np.ndarray, times: np.ndarray, forces: np.ndarray) -> None:
+    """Raise ``peaks`` in place to the largest of ``forces`` (shape (k, n − 1), N) sampled at
+    ``times`` (shape (k,), s)."""
+    if forces.shape[0] == 0 or forces.shape[1] == 0:
+        return
+    columns = np.arange(forces.shape[1])
+    for row, row_time, values in (
+        (COMPRESSION, COMPRESSION_TIME, forces),
+        (TENSION, TENSION_TIME, -forces),
+    ):
+        k = np.argmax(values, axis=0)
+        top = values[k, columns]
+        better = top > peaks[row]
+        peaks[row, better] = top[better]
+        peaks[row_time, better] = times[k][better]
