@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import io
 import logging
+import sys
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -46,12 +47,24 @@ FIGURE_SIZE = (8.0, 4.5)  # [in]
 FIGURE_DPI = 120  # [1/in]
 
 
-def _new_axes(ax: Axes | None) -> Axes:
-    """Return ``ax``, or the Axes of a new, backend-free Figure when ``ax`` is None."""
-    if ax is not None:
-        return ax
+def _file_axes() -> Axes:
+    """The Axes of a new, backend-free Figure, for rendering to a file."""
     figure = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
     return figure.add_subplot()
+
+
+def _new_axes(ax: Axes | None) -> Axes:
+    """Return ``ax``; when it is None, a new figure's Axes: a pyplot figure (so a notebook or
+    an interactive session shows it) when the caller has already imported pyplot, otherwise a
+    backend-free Figure."""
+    if ax is not None:
+        return ax
+    if "matplotlib.pyplot" in sys.modules:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
+        return ax
+    return _file_axes()
 
 
 def _scenario_name(result: Any) -> str:
@@ -253,16 +266,18 @@ def render_run_figures(result: Any) -> dict[str, bytes]:
         ``brake_cylinder_pressure.png``.
     """
     return {
-        "coupling_forces.png": _png_bytes(plot_coupling_forces(result)),
-        "peak_forces.png": _png_bytes(plot_peak_forces(result)),
-        "speed.png": _png_bytes(plot_speed(result)),
-        "brake_cylinder_pressure.png": _png_bytes(plot_brake_cylinder_pressure(result)),
+        "coupling_forces.png": _png_bytes(plot_coupling_forces(result, ax=_file_axes())),
+        "peak_forces.png": _png_bytes(plot_peak_forces(result, ax=_file_axes())),
+        "speed.png": _png_bytes(plot_speed(result, ax=_file_axes())),
+        "brake_cylinder_pressure.png": _png_bytes(
+            plot_brake_cylinder_pressure(result, ax=_file_axes())
+        ),
     }
 
 
 def render_comparison_figure(results: Sequence[Any], labels: Sequence[str] | None) -> bytes:
     """Render the peak-force comparison of several results to PNG bytes."""
-    return _png_bytes(plot_peak_forces(results, labels=labels))
+    return _png_bytes(plot_peak_forces(results, ax=_file_axes(), labels=labels))
 
 
 def save_run_figures(result: Any, directory: str | Path) -> list[Path]:

@@ -134,3 +134,26 @@ def test_real_result_figures(real_result) -> None:
     assert_allclose(line.get_ydata(), real_result.metrics.max_compression / 1e3, rtol=0, atol=0)
     assert line.get_xdata().tolist() == list(range(1, real_result.n_couplings + 1))
     assert "coaches-10x30t" in ax.get_title()
+
+
+def test_notebook_users_get_a_pyplot_figure() -> None:
+    """Once the caller has imported pyplot (a notebook, an interactive session), a plot made
+    without ``ax`` lands on a pyplot figure, which the session displays; files never do."""
+    import sys
+
+    import matplotlib
+
+    imported_before = "matplotlib.pyplot" in sys.modules
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    try:
+        ax = plotting.plot_coupling_forces(FakeResult())
+        assert plt.fignum_exists(ax.get_figure().number)
+        plt.close("all")
+        plotting.render_run_figures(FakeResult())
+        assert plt.get_fignums() == []
+    finally:
+        plt.close("all")
+        if not imported_before:  # leave the other tests in a pyplot-free process
+            del sys.modules["matplotlib.pyplot"]
