@@ -48,3 +48,14 @@ def test_energy_bookkeeping_agrees(founding_fast, founding_scipy, case):
     fast, ref = founding_fast[case].metrics.energy, founding_scipy[case].metrics.energy
     # Brake work is ~KE0; both close their audits to < 1e-6 so agree to 1e-6.
     assert_allclose(fast["brake_work"], ref["brake_work"], rtol=1e-6)
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_both_engines_report_their_cost(founding_fast, founding_scipy, case):
+    """Step statistics are real counts: rejected steps are derived for scipy from its
+    evaluation count, so they must be non-negative and of the same order as the fast engine's
+    (both are DOPRI5 with the same tolerances)."""
+    fast, ref = founding_fast[case].stats, founding_scipy[case].stats
+    assert fast.rejected_steps > 0 and ref.rejected_steps >= 0
+    assert ref.rhs_evaluations >= 6 * (ref.accepted_steps + ref.rejected_steps)
+    assert 0.5 < ref.accepted_steps / fast.accepted_steps < 2.0

@@ -113,6 +113,13 @@ def _switch_mode(train: _Train, index: int, t: float, y: np.ndarray, stop_time) 
             train.direction[index] = 1.0 if net > 0.0 else -1.0
 
 
+def _rejected(nfev: int, calls: int, accepted: int) -> int:
+    """Rejected steps, which solve_ivp does not report, from its evaluation count: RK45 makes
+    2 evaluations per call (f at the start and the initial-step estimate) and 6 per attempted
+    step (FSAL)."""
+    return (nfev - 2 * calls) // 6 - accepted
+
+
 def run(problem) -> RawSolution:
     """Integrate an assembled :class:`~brakewave.assembly.Problem` with scipy's RK45."""
     p = problem
@@ -123,7 +130,7 @@ def run(problem) -> RawSolution:
     t, y = p.t0, p.y0.copy()
     samples_t, samples_y, samples_s, samples_d = [], [], [], []
     next_out = 0
-    accepted = nfev = 0
+    accepted = nfev = calls = 0
     status = 1
     while t < p.t_end:
         ahead = p.corners[p.corners > t + 1e-12 * max(1.0, abs(t))]
@@ -139,6 +146,7 @@ def run(problem) -> RawSolution:
             dense_output=True,
         )
         nfev += sol.nfev
+        calls += 1
         accepted += sol.t.size - 1
         t_stop = sol.t[-1]
         out_times = p.t0 + p.output_step * np.arange(next_out, int(t_stop / p.output_step) + 1)
@@ -185,7 +193,7 @@ def run(problem) -> RawSolution:
         stop_time=stop_time,
         status=status,
         accepted_steps=accepted,
-        rejected_steps=0,
+        rejected_steps=_rejected(nfev, calls, accepted),
         rhs_evaluations=nfev,
         failure_time=t,
     )
