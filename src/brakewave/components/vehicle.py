@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from brakewave.components.base import Component, Fraction, Length, Mass
 from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor
@@ -35,7 +35,8 @@ class Vehicle(Component):
     )
     axles: int = Field(4, ge=1, le=16, description="Number of axles [-].")
     brake: BrakeEquipment | None = Field(
-        default_factory=DiscBrake, description="Friction brake; None for an unbraked vehicle."
+        default_factory=DiscBrake,
+        description="Friction brake; None ('none' in a file) for an unbraked vehicle.",
     )
     distributor: Distributor = Field(default_factory=Distributor)
     resistance: Resistance = Field(default_factory=NoResistance)
@@ -43,6 +44,12 @@ class Vehicle(Component):
         "uic-buffers-110mm-screw-coupling",
         description="Library name of the coupling at this vehicle's rear end.",
     )
+
+    @field_validator("brake", mode="before")
+    @classmethod
+    def _no_brake(cls, value: object) -> object:
+        """``brake = "none"`` (files have no null) is an unbraked vehicle."""
+        return None if value == "none" else value
 
     @property
     def mass_total(self) -> float:

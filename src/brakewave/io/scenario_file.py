@@ -97,7 +97,8 @@ Vehicle and coupling types
 ~~~~~~~~~~~~~~~~~~~~~~~~~~
 A ``[vehicles.NAME]`` table holds the keys of :class:`~brakewave.components.Vehicle`
 (``mass``, ``load``, ``rotating_mass_fraction``, ``length``, ``axles``, ``coupling``,
-``description``, ``source`` and the tables ``[brake]`` (:class:`~brakewave.components.DiscBrake`),
+``description``, ``source`` and the tables ``[brake]`` (:class:`~brakewave.components.DiscBrake`;
+``brake = "none"`` for an unbraked vehicle),
 ``[distributor]`` (:class:`~brakewave.components.Distributor`, with an optional
 ``[distributor.table]`` :class:`~brakewave.components.FillingTable`) and ``[resistance]``
 (``law = "none"``, ``"davis"`` or ``"specific"``: :class:`~brakewave.components.NoResistance`,

@@ -407,3 +407,21 @@ def test_entries_are_counted_from_one(load: Load) -> None:
     assert error.field == "train[2].mass"
     assert error.value == "0 t"
     assert error.valid == "> 0 kg and ≤ 1e+06 kg"
+
+
+def test_unbraked_vehicle(load):
+    """``brake = "none"`` replaces an inherited brake: the wagon is unbraked."""
+    scenario = load(
+        """
+        initial_speed = "100 km/h"
+        [vehicles.dead-coach]
+        extends = "coach-26m-disc"
+        brake = "none"
+        [[train]]
+        vehicle = "coach-26m-disc"
+        [[train]]
+        vehicle = "dead-coach"
+        """
+    )
+    assert scenario.train.vehicles[0].brake is not None
+    assert scenario.train.vehicles[1].brake is None
