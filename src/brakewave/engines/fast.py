@@ -50,6 +50,9 @@ from brakewave.physics.motion import (
 __all__ = ["run"]
 
 _BISECTIONS = 60
+_MAX_STALLED_EVENTS = 1000
+"""Events in a row without progress in time (a vehicle stopped and released again at the same
+instant) before the run fails as a step-size collapse instead of looping."""
 _PEAK_BISECTIONS = 20
 """Enough for a peak: near an extremum the force error is quadratic in the time error."""
 
@@ -86,7 +89,7 @@ def _margin_at(theta, t, h, coef, i, n, model, ym, out):
     for c in range(ym.shape[0]):
         ym[c] = dense_eval(coef, theta, c)
     evaluate_forces(t + theta * h, ym, n, model, out)
-    return holding_margin(i, n, out)[1]
+    return holding_margin(i, n, out, model[0])[1]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -95,7 +98,7 @@ def _first_release(t, h, coef, n, stuck, model, ym, out):
     (−1 if none). ``out`` holds the forces at the end of the step, and does again on return."""
     first, theta = -1, 2.0
     for i in range(n):
-        if not stuck[i] or holding_margin(i, n, out)[1] >= 0.0:
+        if not stuck[i] or holding_margin(i, n, out, model[0])[1] >= 0.0:
             continue
         lo, hi = 0.0, 1.0
         for _ in range(_BISECTIONS):
@@ -111,12 +114,12 @@ def _first_release(t, h, coef, n, stuck, model, ym, out):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _release_held(n, stuck, direction, out):
+def _release_held(n, stuck, direction, out, veh):
     """Free the stuck vehicles whose brake cannot hold them; True if any changed."""
     changed = False
     for i in range(n):
         if stuck[i]:
-            net, margin = holding_margin(i, n, out)
+            net, margin = holding_margin(i, n, out, veh)
             if margin < 0.0:
                 stuck[i] = 0
                 direction[i] = 1.0 if net > 0.0 else -1.0
@@ -274,6 +277,7 @@ def integrate(
     status = 1
     failure_component = -1
     corner = 0
+    stalled = 0
     while t < t_end:
         if accepted + rejected >= max_steps:
             status = 2
@@ -323,6 +327,14 @@ def integrate(
             theta = 1.0
             _interior_peaks(t, h, 1.0, y, y1, coef, n, cpl, peaks)
         t_new = t + theta * h
+        if event and t_new <= t + 1e-12 * max(1.0, abs(t)):
+            stalled += 1  # an event at the very start of the step: no progress
+            if stalled > _MAX_STALLED_EVENTS:
+                status = 3
+                failure_component = n + (first if first >= 0 else freed)
+                break
+        else:
+            stalled = 0
         while next_out <= t_new:
             if n_out == times.shape[0]:
                 times, states, stucks, directions = _grow(times, states, stucks, directions)
@@ -352,7 +364,7 @@ def integrate(
             h *= next_step_factor(en, previous_err, True)
             previous_err = max(en, 1e-4)
         _end_step_peaks(t, n, out, peaks)
-        if _release_held(n, stuck, direction, out):
+        if _release_held(n, stuck, direction, out, veh):
             train_rhs(t, y, n, stuck, direction, model, k, 0, out)
             nfev += 1
         if stuck.sum() == n:

@@ -33,6 +33,9 @@ from brakewave.physics.motion import (
 
 __all__ = ["run"]
 
+_MAX_STALLED_EVENTS = 1000
+"""Events in a row without progress in time before the run fails (as in the fast engine)."""
+
 
 class _Train:
     """The problem's right-hand side and event functions for solve_ivp."""
@@ -51,7 +54,7 @@ class _Train:
 
     def margin(self, t, y, i):
         evaluate_forces(t, y, self.p.n, self.p.model, self.out)
-        return holding_margin(i, self.p.n, self.out)
+        return holding_margin(i, self.p.n, self.out, self.p.veh)
 
     def events(self):
         n = self.p.n
@@ -130,9 +133,13 @@ def run(problem) -> RawSolution:
     t, y = p.t0, p.y0.copy()
     samples_t, samples_y, samples_s, samples_d = [], [], [], []
     next_out = 0
-    accepted = nfev = calls = 0
-    status = 1
+    accepted = nfev = calls = stalled = 0
+    status, failure_component = 1, -1
     while t < p.t_end:
+        if accepted >= p.max_steps:
+            status = 2
+            break
+        t_start = t
         ahead = p.corners[p.corners > t + 1e-12 * max(1.0, abs(t))]
         t_bound = min(p.t_end, ahead[0]) if ahead.size else p.t_end
         sol = solve_ivp(
@@ -166,7 +173,12 @@ def run(problem) -> RawSolution:
             status = 1 if sol.status == 0 else 3
             break
         index = next(i for i, e in enumerate(sol.t_events) if e.size)
-        t, y = float(sol.t_events[index][0]), sol.y_events[index][0].copy()
+        t_event = float(sol.t_events[index][0])
+        stalled = stalled + 1 if t_event <= t_start + 1e-12 * max(1.0, abs(t_start)) else 0
+        if stalled > _MAX_STALLED_EVENTS:  # stopped and released at the same instant, again
+            status, failure_component = 3, n + index
+            break
+        t, y = t_event, sol.y_events[index][0].copy()
         _switch_mode(train, index, t, y, stop_time)
         for i in range(n):  # a release elsewhere can fall on the same instant
             if train.stuck[i] and train.margin(t, y, i)[1] < 0.0:
@@ -192,6 +204,7 @@ def run(problem) -> RawSolution:
         max_tension_time=peaks[TENSION_TIME],
         stop_time=stop_time,
         status=status,
+        failure_component=failure_component,
         accepted_steps=accepted,
         rejected_steps=_rejected(nfev, calls, accepted),
         rhs_evaluations=nfev,

@@ -219,17 +219,23 @@ def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
 
 
 @njit(cache=True, error_model="numpy")
-def holding_margin(i, n, out):
-    """Net non-brake force on vehicle i [N] (positive forward) for a vehicle at standstill,
-    and whether its brake can hold it: returns (net force, brake force − |net force|).
-    ``out`` holds the forces of :func:`evaluate_forces` at the current state."""
+def holding_margin(i, n, out, veh):
+    """Net force on vehicle i at standstill other than its brake and running resistance [N]
+    (positive forward), and whether these can hold it: returns (net force, F_f + R(0) −
+    |net force|). The vehicle is held while the margin is ≥ 0; once released its
+    acceleration (|net| − F_f − R(0))/m(1 + ξ) in the direction of the net force is then
+    positive, consistent with :func:`train_rhs`. ``out`` holds the forces of
+    :func:`evaluate_forces` at the current state; ``veh`` the vehicle rows."""
     coupling_out, brake_out, _, gravity_out = out
     net = -gravity_out[i]
     if i < n - 1:
         net += coupling_out[i]
     if i > 0:
         net -= coupling_out[i - 1]
-    return net, brake_out[i] - abs(net)
+    at_rest = running_resistance(
+        0.0, veh[i, V_RES_A], veh[i, V_RES_B], veh[i, V_RES_C], veh[i, V_RES_DV]
+    )
+    return net, brake_out[i] + at_rest - abs(net)
 
 
 @njit(cache=True, error_model="numpy")

@@ -156,11 +156,37 @@ def test_holding_margin(problem):
     bf = np.array([40e3, 10e3, 3e3])
     gf = np.array([1e3, 2e3, 3e3])
     out = (cf, bf, np.zeros(3), gf)
-    net, margin = pm.holding_margin(1, n, out)
+    # Running resistance at rest, R(0) = a + c·Δv² (Davis rows of the fixture, Δv = 0), also
+    # holds a vehicle, as it also decelerates a released one in train_rhs.
+    net, margin = pm.holding_margin(1, n, out, problem.veh)
     assert net == -2e3 + (-4e3) - 12e3
-    assert margin == 10e3 - 18e3
-    net, margin = pm.holding_margin(0, n, out)
-    assert (net, margin) == (12e3 - 1e3, 40e3 - 11e3)
+    assert margin == 10e3 + 800.0 - 18e3
+    net, margin = pm.holding_margin(0, n, out, problem.veh)
+    assert (net, margin) == (12e3 - 1e3, 40e3 + 500.0 - 11e3)
+
+
+def test_a_vehicle_is_released_exactly_when_it_can_move(problem):
+    """The holding rule agrees with the equations of motion: over a sweep of coupling
+    compressions, a stuck vehicle's margin is negative exactly when, released in the direction
+    of the net force, it would accelerate that way. (A rule that ignored the resistance at rest
+    released vehicles that then decelerated at once, and the engines chattered.)"""
+    n, i = problem.n, 1
+    t = 60.0  # every cylinder at its maximum pressure
+    checked_released = checked_held = 0
+    for d in np.linspace(0.0, 0.02, 8001):  # 0 … ~60 kN on the buffer curve (z = 0)
+        y = np.zeros(pm.state_size(n))
+        y[2] = d  # coupling 2 compressed: pushes vehicle 2 forward
+        out = pm.force_buffers(n)
+        pm.evaluate_forces(t, y, n, problem.model, out)
+        net, margin = pm.holding_margin(i, n, out, problem.veh)
+        direction = np.ones(n)
+        direction[i] = np.sign(net) if net != 0.0 else 1.0
+        dydt, *_ = _rhs(problem, t, y, direction=direction)
+        moves_along_net = np.sign(net) * dydt[n + i] > 0.0
+        assert (margin < 0.0) == moves_along_net, (d, net, margin)
+        checked_released += margin < 0.0
+        checked_held += margin >= 0.0
+    assert checked_released > 100 and checked_held > 100  # both regimes were exercised
 
 
 def test_gradient_profile_is_a_step_function(make_scenario):
