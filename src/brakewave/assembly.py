@@ -74,10 +74,13 @@ def vehicle_centres(vehicles: tuple[Vehicle, ...]) -> FloatArray:
 
 
 def wave_arrival_times(scenario: Scenario) -> FloatArray:
-    """Time the braking wave reaches each vehicle's distributor [s]: the command time plus
-    the brake-pipe distance from the driver's brake valve divided by the propagation speed."""
+    """Time the command reaches each vehicle's distributor [s]: the command time plus the
+    brake-pipe distance from the driver's brake valve divided by the propagation speed, or
+    for an EP command the command time plus ``ep_delay`` for every vehicle."""
     vehicles = scenario.train.vehicles
     command = scenario.brake_command
+    if command.transmission == "ep":
+        return np.full(len(vehicles), command.time + command.ep_delay)
     centres = vehicle_centres(vehicles)
     k = command.position - 1
     if k == 0:

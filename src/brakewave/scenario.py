@@ -22,6 +22,9 @@ class BrakeCommand(Component):
     ``propagation_speed``: it reaches vehicle i at ``time + |s_i − s_valve| / c`` where s is the
     distance along the train of the vehicle's centre (the valve at the leading end of the
     valve's vehicle when it is the first or the last vehicle, otherwise at its centre).
+
+    ``transmission = "ep"`` (electro-pneumatic brake) commands every distributor at once,
+    ``ep_delay`` after the command, instead of by the pneumatic wave (physics.md §1.7).
     """
 
     kind: Literal["emergency"] = "emergency"
@@ -35,6 +38,16 @@ class BrakeCommand(Component):
         le=400.0,
         description="Braking-wave propagation velocity [m/s]; 250 m/s, UIC 540 minimum for an "
         "emergency application (physics.md §1.5).",
+    )
+    transmission: Literal["pneumatic", "ep"] = Field(
+        "pneumatic", description="How the command reaches the distributors."
+    )
+    ep_delay: Time = Field(
+        0.2,
+        ge=0.0,
+        le=5.0,
+        description="Electrical and valve delay of the EP command [s]; 0.2 s, a choice within "
+        "0.1–0.5 s (physics.md §1.7).",
     )
 
 

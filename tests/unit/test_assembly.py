@@ -165,3 +165,17 @@ def test_start_times_follow_the_wave(make_scenario, position):
     p = assemble(s)
     # Arrival plus the 0.2 s sensitivity delay of the packaged distributor: rounding only.
     assert_allclose(p.veh[:, pm.V_START], wave_arrival_times(s) + 0.2, rtol=1e-15)
+
+
+def test_ep_command_reaches_every_distributor_at_once(make_scenario):
+    """EP transmission: no wave; every distributor starts ep_delay after the command."""
+    from brakewave.assembly import wave_arrival_times
+    from brakewave.scenario import BrakeCommand
+
+    scenario = make_scenario(n=5)
+    ep = scenario.model_copy(
+        update={"brake_command": BrakeCommand(time=1.5, transmission="ep", ep_delay=0.3)}
+    )
+    assert np.array_equal(wave_arrival_times(ep), np.full(5, 1.8))
+    pneumatic = wave_arrival_times(scenario)
+    assert np.all(np.diff(pneumatic) > 0)  # the wave, front to rear

@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+import brakewave as bw
+
 CASES = ("coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-9x50t")
 
 
@@ -112,3 +114,14 @@ def test_locomotive_brakes_less_per_unit_mass(founding_fast):
     coupling exceeds the compression there."""
     m = founding_fast["loco120-9x30t"].metrics
     assert m.max_tension[0] > m.max_compression[0]
+
+
+def test_ep_command_removes_the_run_in():
+    """With an EP command every identical coach brakes at the same instant with the same
+    deceleration, so the couplings carry no force at all (to rounding), while the pneumatic
+    wave of the same train compresses them; the EP train also stops shorter (no wave delay)."""
+    pneumatic = bw.simulate(bw.load_scenario("coaches-10x30t"))
+    ep = bw.simulate(bw.load_scenario("coaches-10x30t-ep"))
+    assert np.max(np.abs(ep.coupling_force)) < 1.0  # [N], against peaks of ~18 kN
+    assert pneumatic.summary()["max_compression"] > 10e3
+    assert ep.metrics.stopping_distance < pneumatic.metrics.stopping_distance

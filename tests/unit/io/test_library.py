@@ -20,7 +20,8 @@ FOUNDING_CASES = ["coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-
 
 def test_list_cases_holds_the_founding_cases() -> None:
     names = [name for name, _ in list_cases()]
-    assert names == sorted(FOUNDING_CASES)
+    assert names == sorted(names)
+    assert set(FOUNDING_CASES) <= set(names)  # the four founding cases, and variants of them
     assert all(description for _, description in list_cases())
 
 
