@@ -378,6 +378,15 @@ def cases() -> None:
     stdout.print(table)
 
 
+def _register_commands() -> None:
+    from brakewave.commands import register_all
+
+    register_all(app)
+
+
+_register_commands()
+
+
 def main() -> None:
     """Entry point of the ``brakewave`` console script."""
     app()
