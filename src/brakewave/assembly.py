@@ -14,7 +14,15 @@ import numpy as np
 from brakewave.components import Coupling, Vehicle
 from brakewave.physics import coupling as pc
 from brakewave.physics import motion as pm
-from brakewave.physics.brakes import brake_gain, brake_onset_times, cylinder_area, filling_table
+from brakewave.physics.brakes import (
+    brake_gain,
+    brake_onset_times,
+    cylinder_area,
+    element_gain,
+    filling_table,
+    friction_law,
+    max_pressure,
+)
 from brakewave.physics.resistance import resistance_coefficients
 from brakewave.scenario import Scenario
 
@@ -98,12 +106,17 @@ def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool
     row[pm.V_INERTIA] = mass * (1.0 + vehicle.rotating_mass_fraction)
     row[pm.V_MASS] = mass
     row[pm.V_START] = start + vehicle.distributor.sensitivity_delay
-    row[pm.V_PMAX] = vehicle.distributor.max_pressure
-    if vehicle.brake is not None:
-        row[pm.V_AREA] = cylinder_area(vehicle.brake)
-        row[pm.V_OPPOSING] = vehicle.brake.return_spring_force + vehicle.brake.slack_adjuster_force
-        row[pm.V_GAIN] = brake_gain(vehicle.brake)
-        row[pm.V_FRICTION] = vehicle.brake.pad_friction
+    row[pm.V_PMAX] = max_pressure(vehicle.distributor, mass)
+    row[pm.V_K3] = row[pm.V_K5] = 1.0  # keeps the unused Karwatzki ratios finite
+    brake = vehicle.brake
+    if brake is not None:
+        row[pm.V_AREA] = cylinder_area(brake)
+        row[pm.V_OPPOSING] = brake.return_spring_force + brake.slack_adjuster_force
+        row[pm.V_GAIN] = brake_gain(brake)
+        row[pm.V_ELEMENT_GAIN] = element_gain(brake)
+        law, k1, k2, k3, k4, k5 = friction_law(brake)
+        row[pm.V_LAW], row[pm.V_FRICTION] = law, k1
+        row[pm.V_K2], row[pm.V_K3], row[pm.V_K4], row[pm.V_K5] = k2, k3, k4, k5
     if resistance:
         a, b, c, dv = resistance_coefficients(vehicle.resistance, mass)
         row[pm.V_RES_A], row[pm.V_RES_B], row[pm.V_RES_C], row[pm.V_RES_DV] = a, b, c, dv

@@ -1,12 +1,24 @@
 """Validated parameter objects. They carry and check parameters; they hold no algorithms."""
 
-from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor, FillingTable
+from brakewave.components.brake import (
+    BLOCK_MATERIALS,
+    BRAKE_POSITIONS,
+    BlockBrake,
+    BrakeEquipment,
+    DiscBrake,
+    Distributor,
+    FillingTable,
+    KarwatzkiFriction,
+)
 from brakewave.components.coupling import Coupling, CouplingSide
 from brakewave.components.resistance import Davis, NoResistance, Resistance, Specific
 from brakewave.components.track import GradientProfile, Track
 from brakewave.components.vehicle import Vehicle
 
 __all__ = [
+    "BLOCK_MATERIALS",
+    "BRAKE_POSITIONS",
+    "BlockBrake",
     "BrakeEquipment",
     "Coupling",
     "CouplingSide",
@@ -15,6 +27,7 @@ __all__ = [
     "Distributor",
     "FillingTable",
     "GradientProfile",
+    "KarwatzkiFriction",
     "NoResistance",
     "Resistance",
     "Specific",

@@ -13,9 +13,27 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from brakewave.components.base import Component, Force, Fraction, Length, Pressure, Time
+from brakewave.components.base import (
+    Component,
+    Force,
+    Fraction,
+    Length,
+    Mass,
+    Pressure,
+    Time,
+    quantity,
+)
 
-__all__ = ["BrakeEquipment", "DiscBrake", "Distributor", "FillingTable"]
+__all__ = [
+    "BLOCK_MATERIALS",
+    "BRAKE_POSITIONS",
+    "BlockBrake",
+    "BrakeEquipment",
+    "DiscBrake",
+    "Distributor",
+    "FillingTable",
+    "KarwatzkiFriction",
+]
 
 
 class FillingTable(Component):
@@ -41,18 +59,33 @@ class FillingTable(Component):
         return self
 
 
+BRAKE_POSITIONS: dict[str, dict[str, float]] = {
+    # Filling times to the maximum (UIC 543 summary, physics.md §1.3: P 3–5 s, G 18–30 s);
+    # the first phase as in our P default (choice).
+    "P": {"filling_time": 4.0, "first_phase_time": 0.5},
+    "G": {"filling_time": 24.0, "first_phase_time": 0.5},
+}
+"""Registry: brake position → its default filling-diagram times [s]."""
+
+
 class Distributor(Component):
     """The vehicle's distributor and its standard filling diagram (UIC 540 / EN 15355).
 
     After the braking wave reaches the vehicle and the sensitivity delay has passed, the brake
     cylinder pressure rises quickly to ``first_phase_fraction`` of ``max_pressure`` within
     ``first_phase_time`` (the *first phase*), then to ``max_pressure`` at ``filling_time`` and
-    stays there. ``shape = "exponential"`` replaces the second, linear rise by
-    the exponential ``1 − exp(−3τ/τ_f)``, which reaches 95 % of the rise at ``filling_time``
-    (the UIC definition of the filling time, physics.md §1.3–1.4). A
+    stays there. ``brake_position`` ("P" passenger, "G" goods) sets the default times
+    (``BRAKE_POSITIONS``); given times override it. ``shape = "exponential"`` replaces the
+    second, linear rise by the exponential ``1 − exp(−3τ/τ_f)``, which reaches 95 % of the rise
+    at ``filling_time`` (the UIC definition of the filling time, physics.md §1.3–1.4). A
     ``table`` replaces the parameterised diagram altogether.
+
+    Load control (empty/loaded): ``"two-stage"`` uses ``max_pressure_empty`` below
+    ``changeover_mass``, ``"continuous"`` interpolates linearly from ``max_pressure_empty`` at
+    ``empty_mass`` to ``max_pressure`` at ``loaded_mass`` (physics.md §1.2).
     """
 
+    brake_position: Literal["P", "G"] = Field("P", description="Brake position P or G.")
     max_pressure: Pressure = Field(
         380_000.0,
         gt=0.0,
@@ -74,18 +107,20 @@ class Distributor(Component):
         description="Pressure at the end of the first phase / max_pressure [-]; about 10 % (seed).",
     )
     first_phase_time: Time = Field(
-        0.5,
+        None,
         gt=0.0,
         le=10.0,
-        description="Duration of the first phase [s]; choice: a rapid rise, short against "
-        "the filling time.",
+        description="Duration of the first phase [s]; default from brake_position (0.5 s, "
+        "choice: a rapid rise, short against the filling time).",
+        validate_default=False,
     )
     filling_time: Time = Field(
-        4.0,
+        None,
         gt=0.0,
         le=120.0,
         description="Time from the distributor's start to max_pressure (to 95 % for the "
-        "exponential shape) [s]; 4 s, position P (physics.md §1.3, 3–5 s).",
+        "exponential shape) [s]; default from brake_position: P 4 s, G 24 s (physics.md §1.3).",
+        validate_default=False,
     )
     shape: Literal["linear", "exponential"] = Field(
         "linear", description="Shape of the rise after the first phase."
@@ -93,6 +128,37 @@ class Distributor(Component):
     table: FillingTable | None = Field(
         None, description="Optional explicit diagram; replaces the parameters above."
     )
+    load_control: Literal["none", "two-stage", "continuous"] = Field(
+        "none", description="Empty/loaded control of the maximum pressure."
+    )
+    max_pressure_empty: Pressure = Field(
+        220_000.0,
+        gt=0.0,
+        le=1.0e6,
+        description="Maximum pressure when empty [Pa]; 2.2 bar (RailProfAC wagon, "
+        "physics.md §1.2).",
+    )
+    changeover_mass: Mass = Field(
+        48_000.0,
+        gt=0.0,
+        description="Two-stage change-over mass [kg]; 48 t (RailProfAC wagon, physics.md §1.2).",
+    )
+    empty_mass: Mass = Field(
+        0.0, ge=0.0, description="Continuous control: mass at max_pressure_empty [kg]."
+    )
+    loaded_mass: Mass = Field(
+        0.0, ge=0.0, description="Continuous control: mass at max_pressure [kg]."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _position_defaults(cls, data: object) -> object:
+        if isinstance(data, dict):
+            position = data.get("brake_position", "P")
+            preset = BRAKE_POSITIONS.get(position)
+            if preset is not None:
+                data = {**preset, **data}
+        return data
 
     @model_validator(mode="after")
     def _check(self) -> Distributor:
@@ -101,16 +167,20 @@ class Distributor(Component):
                 f"first_phase_time ({self.first_phase_time} s) must be shorter than "
                 f"filling_time ({self.filling_time} s)"
             )
+        if self.load_control == "continuous" and not self.empty_mass < self.loaded_mass:
+            raise ValueError("continuous load control needs empty_mass < loaded_mass")
+        if self.load_control != "none" and self.max_pressure_empty > self.max_pressure:
+            raise ValueError("max_pressure_empty must not exceed max_pressure")
         return self
 
 
-class DiscBrake(Component):
-    """Disc brake with individual riggings and automatic slack regulator, seed eq. (2):
+class _CylinderAndRigging(Component):
+    """Brake cylinders and the rigging that turns their force into the normal force on the
+    friction elements (pads or blocks):
 
-    ``F_f = (π d_cf² p_cf / 4 − F_R − R_reg) · i · n_cf · 2 r_m / D_o · η · μ_g``
+    ``N = (π d_cf² p_cf / 4 − F_R − R_reg) · i · n_cf · η``
     """
 
-    kind: Literal["disc"] = "disc"
     cylinder_diameter: Length = Field(
         0.245, gt=0.0, le=1.0, description="Brake cylinder diameter d_cf [m]; 245 mm (seed)."
     )
@@ -134,6 +204,15 @@ class DiscBrake(Component):
     rigging_efficiency: Fraction = Field(
         0.9, gt=0.0, le=1.0, description="Mechanical efficiency of the rigging η [-]; 0.9 (seed)."
     )
+
+
+class DiscBrake(_CylinderAndRigging):
+    """Disc brake with individual riggings and automatic slack regulator, seed eq. (2):
+
+    ``F_f = (π d_cf² p_cf / 4 − F_R − R_reg) · i · n_cf · 2 r_m / D_o · η · μ_g``
+    """
+
+    kind: Literal["disc"] = "disc"
     mean_friction_radius: Length = Field(
         0.25,
         gt=0.0,
@@ -165,5 +244,70 @@ class DiscBrake(Component):
         return self
 
 
-# One kind for now; further kinds join a discriminated union on ``kind``.
-BrakeEquipment = DiscBrake
+class KarwatzkiFriction(Component):
+    """Block friction of the Karwatzki form (physics.md §2.2, Pfaff ShuntingBrakingCurves):
+
+    ``μ = k1 · (F + k2)/(F + k3) · (v + k4)/(v + k5)``, F the force on one block, v the speed.
+    """
+
+    k1: float = Field(..., gt=0.0, le=1.0, description="Scale k1 [-].")
+    k2: Force = Field(..., ge=0.0, description="Force term k2 [N] (e.g. '62.5 kN').")
+    k3: Force = Field(..., gt=0.0, description="Force term k3 [N].")
+    k4: quantity("m/s") = Field(..., ge=0.0, description="Speed term k4 [m/s] (e.g. '100 km/h').")
+    k5: quantity("m/s") = Field(..., gt=0.0, description="Speed term k5 [m/s].")
+
+
+BLOCK_MATERIALS: dict[str, KarwatzkiFriction] = {
+    # Cast iron (P10): μ = 0.6 (1.6F + 100)/(8F + 100) · (V + 100)/(5V + 100), F in kN, V in
+    # km/h (eu07/maszyna, physics.md §2.2), rewritten in the generic form.
+    "cast-iron": KarwatzkiFriction(k1=0.024, k2=62.5e3, k3=12.5e3, k4=100 / 3.6, k5=20 / 3.6),
+    # Composite K block (Pfaff ShuntingBrakingCurves, physics.md §2.2).
+    "K": KarwatzkiFriction(k1=0.055, k2=200e3, k3=50e3, k4=150 / 3.6, k5=75 / 3.6),
+    # LL blocks are designed to mimic cast iron (UIC 541-4, physics.md §2.2); no numeric law is
+    # published, so the cast-iron law stands in (choice, docs/brake-equipment.md).
+    "LL": KarwatzkiFriction(k1=0.024, k2=62.5e3, k3=12.5e3, k4=100 / 3.6, k5=20 / 3.6),
+}
+"""Registry: block material → its Karwatzki parameters."""
+
+
+class BlockBrake(_CylinderAndRigging):
+    """Tread brake with brake blocks (EN 14531-1 force chain, physics.md §2.1, r = D/2):
+
+    ``F_f = N · μ(v, N / n_blocks)``,  ``N = (π d_cf² p_cf / 4 − F_R − R_reg) · i · n_cf · η``
+
+    Defaults: the RailProfAC EN 14531-1 freight wagon (physics.md §2.1): one 16 in. cylinder
+    (A = 0.1295 m²), spring 1.5 kN, rigging spring 2 kN, η = 0.83, 16 blocks; i = 12.6 is our
+    choice to reproduce that example's total block force of 478 kN at 3.8 bar.
+    """
+
+    kind: Literal["block"] = "block"
+    cylinder_diameter: Length = Field(0.406, gt=0.0, le=1.0, description="d_cf [m]; 16 in.")
+    cylinder_count: int = Field(1, ge=1, le=64, description="Active brake cylinders n_cf [-].")
+    return_spring_force: Force = Field(1_500.0, ge=0.0, description="F_R [N]; 1.5 kN.")
+    slack_adjuster_force: Force = Field(
+        2_000.0, ge=0.0, description="Rigging return spring / slack adjuster [N]; 2 kN."
+    )
+    rigging_ratio: float = Field(12.6, gt=0.0, le=50.0, description="Total rigging ratio i [-].")
+    rigging_efficiency: Fraction = Field(0.83, gt=0.0, le=1.0, description="η_rig [-]; 0.83.")
+    block_count: int = Field(16, ge=1, le=64, description="Brake blocks n_blocks [-]; 16.")
+    material: Literal["cast-iron", "K", "LL", "custom"] = Field(
+        "cast-iron", description="Block material; 'custom' takes `friction`."
+    )
+    friction: KarwatzkiFriction | None = Field(
+        None, description="Karwatzki parameters of a 'custom' material."
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> BlockBrake:
+        if (self.material == "custom") != (self.friction is not None):
+            raise ValueError("give `friction` exactly when material = 'custom'")
+        return self
+
+    @property
+    def friction_law(self) -> KarwatzkiFriction:
+        """The block friction parameters in force."""
+        return self.friction if self.friction is not None else BLOCK_MATERIALS[self.material]
+
+
+BrakeEquipment = DiscBrake | BlockBrake
+"""The friction brakes, told apart by ``kind`` (the discriminator of ``Vehicle.brake``)."""

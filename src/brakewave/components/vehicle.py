@@ -36,7 +36,9 @@ class Vehicle(Component):
     axles: int = Field(4, ge=1, le=16, description="Number of axles [-].")
     brake: BrakeEquipment | None = Field(
         default_factory=DiscBrake,
-        description="Friction brake; None ('none' in a file) for an unbraked vehicle.",
+        discriminator="kind",
+        description="Friction brake, 'disc' or 'block' by `kind`; None ('none' in a file) for "
+        "an unbraked vehicle.",
     )
     distributor: Distributor = Field(default_factory=Distributor)
     resistance: Resistance = Field(default_factory=NoResistance)

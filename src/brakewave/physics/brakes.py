@@ -10,13 +10,18 @@ t_f, then 1. The rise is linear (reaching the maximum at t_f), or
 explicit table. Every diagram is handed to the kernel as a
 table of breakpoints, interpolated linearly.
 
-Disc brake force, seed eq. (2):
+Friction brake force (seed eq. 2; EN 14531-1 force chain, physics.md §2.1):
 
-    F_f = max(0, π d_cf²/4 · p_cf − F_R − R_reg) · C_d · μ_g,
-    C_d = i · n_cf · 2 r_m / D_o · η
+    N   = max(0, π d_cf²/4 · p_cf − F_R − R_reg) · i · n_cf · η      normal force on all
+                                                                      pads or blocks
+    F_f = N · (2 r / D) · μ(v, N / n_elements)
 
-The brake force is effective only once the cylinder force exceeds the return spring and the
-slack regulator, which is why the first phase alone gives (almost) no retarding force.
+with 2r/D = 2 r_m / D_o for a disc brake (seed eq. 2: C_d = i · n_cf · 2 r_m / D_o · η) and 1
+for a tread brake (r = D/2). The friction law μ is constant (disc pads, UIC 541-3) or of the
+Karwatzki form ``k1 (F + k2)/(F + k3) · (v + k4)/(v + k5)`` in the force F on one element and
+the speed v (brake blocks, physics.md §2.2). The brake force is effective only once the
+cylinder force exceeds the return spring and the slack regulator, which is why the first phase
+alone gives (almost) no retarding force.
 """
 
 from __future__ import annotations
@@ -26,14 +31,22 @@ import math
 import numpy as np
 from numba import njit
 
-from brakewave.components import DiscBrake, Distributor
+from brakewave.components import BlockBrake, DiscBrake, Distributor
 
 __all__ = [
+    "CONSTANT",
+    "KARWATZKI",
     "brake_gain",
     "brake_onset_times",
     "cylinder_area",
     "disc_brake_force",
+    "element_gain",
     "filling_table",
+    "friction_brake_force",
+    "friction_coefficient",
+    "friction_law",
+    "max_pressure",
+    "normal_gain",
     "pressure_fraction",
 ]
 
@@ -78,44 +91,114 @@ def pressure_fraction(tau, times, fractions, i, count):
     return fractions[i, k - 1] + w * (fractions[i, k] - fractions[i, k - 1])
 
 
-def cylinder_area(brake: DiscBrake) -> float:
+CONSTANT, KARWATZKI = 0, 1
+"""Friction laws of the kernel (``friction_law`` below)."""
+
+
+def cylinder_area(brake: DiscBrake | BlockBrake) -> float:
     """Piston area π d_cf² / 4 [m²]."""
     return math.pi * brake.cylinder_diameter**2 / 4.0
 
 
-def brake_gain(brake: DiscBrake) -> float:
-    """Rigging and disc factor C_d = i · n_cf · 2 r_m / D_o · η [-] of seed eq. (2)."""
-    return (
-        brake.rigging_ratio
-        * brake.cylinder_count
-        * 2.0
-        * brake.mean_friction_radius
-        / brake.wheel_diameter
-        * brake.rigging_efficiency
-    )
+def normal_gain(brake: DiscBrake | BlockBrake) -> float:
+    """Normal force on all friction elements per newton of net piston force, i · n_cf · η."""
+    return brake.rigging_ratio * brake.cylinder_count * brake.rigging_efficiency
+
+
+def _elements(brake: DiscBrake | BlockBrake) -> int:
+    """Number of friction elements sharing the normal force (blocks; pads count as one)."""
+    return brake.block_count if brake.kind == "block" else 1
+
+
+def brake_gain(brake: DiscBrake | BlockBrake) -> float:
+    """Retarding force per unit friction coefficient and newton of net piston force [-]:
+    C_d = i · n_cf · 2 r_m / D_o · η of seed eq. (2) for a disc brake, i · n_cf · η for a
+    tread brake (evaluated in the order of seed eq. 2)."""
+    if brake.kind == "disc":
+        return (
+            brake.rigging_ratio
+            * brake.cylinder_count
+            * 2.0
+            * brake.mean_friction_radius
+            / brake.wheel_diameter
+            * brake.rigging_efficiency
+        )
+    return normal_gain(brake)
+
+
+def element_gain(brake: DiscBrake | BlockBrake) -> float:
+    """Normal force on one friction element per newton of net piston force [-]."""
+    return normal_gain(brake) / _elements(brake)
+
+
+def friction_law(brake: DiscBrake | BlockBrake) -> tuple[int, float, float, float, float, float]:
+    """The kernel's friction law: (law, k1, k2 [N], k3 [N], k4 [m/s], k5 [m/s]); for a
+    constant coefficient (law ``CONSTANT``) only k1 = μ is used."""
+    if brake.kind == "disc":
+        return CONSTANT, brake.pad_friction, 0.0, 1.0, 0.0, 1.0
+    law = brake.friction_law
+    return KARWATZKI, law.k1, law.k2, law.k3, law.k4, law.k5
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def disc_brake_force(pressure, area, opposing_force, gain, friction):
-    """Retarding force F_f [N] of one vehicle's disc brakes, seed eq. (2).
+def friction_coefficient(law, k1, k2, k3, k4, k5, element_force, speed):
+    """Friction coefficient μ [-] of a friction element pressed with ``element_force`` [N] at
+    ``speed`` [m/s] ≥ 0: k1, or k1·(F + k2)/(F + k3)·(v + k4)/(v + k5) (Karwatzki)."""
+    if law == CONSTANT:
+        return k1
+    return k1 * (element_force + k2) / (element_force + k3) * (speed + k4) / (speed + k5)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def friction_brake_force(pressure, speed, area, opposing_force, gain, elem_gain, law, k):
+    """Retarding force F_f [N] of one vehicle's friction brake (module docstring).
 
     Parameters
     ----------
     pressure : float
         Brake cylinder pressure p_cf (relative) [Pa].
+    speed : float
+        Speed of the vehicle, |v| [m/s].
     area : float
         Piston area π d_cf²/4 [m²].
     opposing_force : float
         Return spring plus slack regulator, F_R + R_reg [N].
     gain : float
-        C_d = i · n_cf · 2 r_m / D_o · η [-].
-    friction : float
-        Pad friction coefficient μ_g [-].
+        :func:`brake_gain` [-].
+    elem_gain : float
+        :func:`element_gain` [-].
+    law : int
+        ``CONSTANT`` or ``KARWATZKI``.
+    k : tuple of float
+        (k1, k2, k3, k4, k5) of :func:`friction_law`.
     """
     piston = area * pressure - opposing_force
     if piston <= 0.0:
         return 0.0
+    mu = friction_coefficient(law, k[0], k[1], k[2], k[3], k[4], piston * elem_gain, speed)
+    return piston * gain * mu
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def disc_brake_force(pressure, area, opposing_force, gain, friction):
+    """Retarding force F_f [N] of one vehicle's disc brakes with constant pad friction, seed
+    eq. (2): ``max(0, A p − F_R − R_reg) · C_d · μ_g`` (``gain`` = C_d)."""
+    piston = area * pressure - opposing_force
+    if piston <= 0.0:
+        return 0.0
     return piston * gain * friction
+
+
+def max_pressure(distributor: Distributor, mass: float) -> float:
+    """Maximum cylinder pressure [Pa] of a vehicle of total ``mass`` [kg] under the
+    distributor's load control (physics.md §1.2)."""
+    d = distributor
+    if d.load_control == "two-stage":
+        return d.max_pressure_empty if mass < d.changeover_mass else d.max_pressure
+    if d.load_control == "continuous":
+        w = min(1.0, max(0.0, (mass - d.empty_mass) / (d.loaded_mass - d.empty_mass)))
+        return d.max_pressure_empty + w * (d.max_pressure - d.max_pressure_empty)
+    return d.max_pressure
 
 
 def brake_onset_times(veh, fill_t, fill_f, fill_n) -> np.ndarray:

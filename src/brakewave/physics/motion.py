@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from brakewave.physics.brakes import disc_brake_force, pressure_fraction
+from brakewave.physics.brakes import friction_brake_force, pressure_fraction
 from brakewave.physics.coupling import coupling_force, hysteresis_rate
 from brakewave.physics.resistance import GRAVITY, running_resistance
 
@@ -48,7 +48,9 @@ __all__ = [
 # Column layout of one vehicle's parameter row (assembly.py fills it).
 V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = range(8)
 V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
-N_VEHICLE_PARAMS = 13
+V_LAW, V_ELEMENT_GAIN, V_K2, V_K3, V_K4, V_K5 = range(13, 19)
+"""V_FRICTION holds k1 (μ of a constant law); V_K2 … V_K5 the Karwatzki terms (brakes.py)."""
+N_VEHICLE_PARAMS = 19
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -110,8 +112,16 @@ def forces_kernel(
         tau = t - veh[i, V_START]
         p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
         pressure_out[i] = p
-        brake_out[i] = disc_brake_force(
-            p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN], veh[i, V_FRICTION]
+        k = (veh[i, V_FRICTION], veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
+        brake_out[i] = friction_brake_force(
+            p,
+            abs(y[n + i]),
+            veh[i, V_AREA],
+            veh[i, V_OPPOSING],
+            veh[i, V_GAIN],
+            veh[i, V_ELEMENT_GAIN],
+            int(veh[i, V_LAW]),
+            k,
         )
         if constant_grade:
             grade = profile_g[0]

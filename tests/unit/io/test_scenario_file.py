@@ -303,7 +303,7 @@ def test_name_of_a_type_is_reserved(load: Load) -> None:
     [
         (MINIMAL.replace("coach-26m-disc", "coach-26m-dsc"), "train[1].vehicle", "coach-26m-disc"),
         (
-            MINIMAL.replace("count = 3", 'count = 3\ncoupling = "uic-buffers"'),
+            MINIMAL.replace("count = 3", 'count = 3\ncoupling = "uic-buffers-110mm-screw"'),
             "train[1].coupling",
             "uic-buffers-110mm-screw-coupling",
         ),
