@@ -23,6 +23,7 @@ from brakewave.physics.brakes import (
     friction_law,
     max_pressure,
 )
+from brakewave.physics.commands import Rates, Target, pressure_path, service_target
 from brakewave.physics.resistance import resistance_coefficients
 from brakewave.scenario import Scenario
 
@@ -81,14 +82,21 @@ def vehicle_centres(vehicles: tuple[Vehicle, ...]) -> FloatArray:
     return np.cumsum(lengths) - lengths / 2
 
 
-def wave_arrival_times(scenario: Scenario) -> FloatArray:
+def wave_arrival_times(scenario: Scenario, speed: float | None = None) -> FloatArray:
     """Time the command reaches each vehicle's distributor [s]: the command time plus the
-    brake-pipe distance from the driver's brake valve divided by the propagation speed, or
-    for an EP command the command time plus ``ep_delay`` for every vehicle."""
+    brake-pipe distance from the driver's brake valve divided by the propagation speed
+    (``speed``, default the emergency ``propagation_speed``), or for an EP command the
+    command time plus ``ep_delay`` for every vehicle. For a schedule, of its first step."""
+    return scenario.brake_command.start_time + command_delays(scenario, speed)
+
+
+def command_delays(scenario: Scenario, speed: float | None = None) -> FloatArray:
+    """Delay from the driver's brake valve to each distributor [s] (see
+    :func:`wave_arrival_times`)."""
     vehicles = scenario.train.vehicles
     command = scenario.brake_command
     if command.transmission == "ep":
-        return np.full(len(vehicles), command.time + command.ep_delay)
+        return np.full(len(vehicles), command.ep_delay)
     centres = vehicle_centres(vehicles)
     k = command.position - 1
     if k == 0:
@@ -97,15 +105,71 @@ def wave_arrival_times(scenario: Scenario) -> FloatArray:
         valve = float(scenario.train.length)
     else:
         valve = float(centres[k])
-    return command.time + np.abs(centres - valve) / command.propagation_speed
+    return np.abs(centres - valve) / (speed or command.propagation_speed)
+
+
+def _responses(scenario: Scenario) -> list[tuple[float, FloatArray, FloatArray]]:
+    """Each distributor's response: its start time [s] and its diagram (times since the
+    start [s], pressure / p_max [-])."""
+    command = scenario.brake_command
+    vehicles = scenario.train.vehicles
+    if command.kind == "emergency":
+        arrivals = wave_arrival_times(scenario)
+        return [
+            (arrivals[i] + v.distributor.sensitivity_delay, *filling_table(v.distributor))
+            for i, v in enumerate(vehicles)
+        ]
+    emergency = command_delays(scenario)
+    service = command_delays(scenario, command.service_propagation_speed)
+    return [
+        _scheduled_response(v, emergency[i], service[i], command.schedule)
+        for i, v in enumerate(vehicles)
+    ]
+
+
+def _targets(vehicle: Vehicle, emergency: float, service: float, schedule) -> list[Target]:
+    """The schedule as one distributor receives it (:mod:`brakewave.physics.commands`)."""
+    d = vehicle.distributor
+    p_max = max_pressure(d, vehicle.mass_total)
+    targets = []
+    for step in schedule:
+        delay = emergency if step.action == "emergency" else service
+        arrival = step.time + delay + d.sensitivity_delay
+        level = service_target(step.reduction, p_max, d.full_service_reduction, d.minimum_reduction)
+        if step.action == "emergency":
+            targets.append(Target(arrival, p_max, lowers=False))
+        elif step.action == "release":
+            targets.append(Target(arrival, level, lowers=True))
+        elif step.rate is None or step.rate >= d.insensitivity_rate:
+            targets.append(Target(arrival, level, lowers=False))
+    return targets
+
+
+def _scheduled_response(vehicle: Vehicle, emergency: float, service: float, schedule):
+    """One distributor's start time and diagram under a schedule of commands."""
+    d = vehicle.distributor
+    targets = _targets(vehicle, emergency, service, schedule)
+    p_max = max_pressure(d, vehicle.mass_total)
+    level_1 = d.first_phase_fraction * p_max
+    rates = Rates(
+        first_phase_level=level_1,
+        first_phase_rate=level_1 / d.first_phase_time,
+        application_rate=(p_max - level_1) / (d.filling_time - d.first_phase_time),
+        release_rate=p_max / d.release_time,
+    )
+    times, pressures = pressure_path(targets, rates) if targets else (np.zeros(1), np.zeros(1))
+    if times.size == 1:  # never brakes: a flat diagram of two points
+        times, pressures = np.array([times[0], times[0] + 1.0]), np.zeros(2)
+    return times[0], times - times[0], pressures / p_max
 
 
 def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool) -> FloatArray:
+    """The vehicle's parameter row; ``start`` is its distributor's start time [s]."""
     row = np.zeros(pm.N_VEHICLE_PARAMS)
     mass = vehicle.mass_total
     row[pm.V_INERTIA] = mass * (1.0 + vehicle.rotating_mass_fraction)
     row[pm.V_MASS] = mass
-    row[pm.V_START] = start + vehicle.distributor.sensitivity_delay
+    row[pm.V_START] = start
     row[pm.V_PMAX] = max_pressure(vehicle.distributor, mass)
     row[pm.V_K3] = row[pm.V_K5] = 1.0  # keeps the unused Karwatzki ratios finite
     brake = vehicle.brake
@@ -141,12 +205,12 @@ def _coupling_row(coupling: Coupling) -> FloatArray:
     return row
 
 
-def _filling_tables(vehicles: tuple[Vehicle, ...]):
-    tables = [filling_table(v.distributor) for v in vehicles]
+def _filling_tables(tables: list[tuple[FloatArray, FloatArray]]):
+    """The diagrams padded into arrays: times, fractions and the count of each row."""
     width = max(len(t) for t, _ in tables)
-    fill_t = np.zeros((len(vehicles), width))
-    fill_f = np.zeros((len(vehicles), width))
-    fill_n = np.zeros(len(vehicles), dtype=np.int64)
+    fill_t = np.zeros((len(tables), width))
+    fill_f = np.zeros((len(tables), width))
+    fill_n = np.zeros(len(tables), dtype=np.int64)
     for i, (times, fractions) in enumerate(tables):
         fill_t[i, : len(times)] = times
         fill_f[i, : len(times)] = fractions
@@ -178,11 +242,11 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
     """Flatten ``scenario`` into a :class:`Problem`; ``tolerance`` overrides the scenario's."""
     vehicles = scenario.train.vehicles
     n = len(vehicles)
-    arrivals = wave_arrival_times(scenario)
+    responses = _responses(scenario)
     centres = vehicle_centres(vehicles)
     veh = np.array(
         [
-            _vehicle_row(v, arrivals[i], centres[i], scenario.running_resistance)
+            _vehicle_row(v, responses[i][0], centres[i], scenario.running_resistance)
             for i, v in enumerate(vehicles)
         ]
     )
@@ -191,7 +255,7 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
     )
     if n == 1:  # keep a dummy row so the kernels' array types stay fixed
         cpl = np.zeros((1, pc.N_COUPLING_PARAMS)) + 1.0
-    fill_t, fill_f, fill_n = _filling_tables(vehicles)
+    fill_t, fill_f, fill_n = _filling_tables([(t, f) for _, t, f in responses])
     profile_x, profile_g = _profile(scenario)
     v0 = scenario.initial_speed
     y0 = np.zeros(pm.state_size(n))

@@ -8,10 +8,34 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from brakewave.components import Track
-from brakewave.components.base import Component, Speed, Time
+from brakewave.components.base import Component, Pressure, Speed, Time, quantity
 from brakewave.train import Train
 
-__all__ = ["BrakeCommand", "Scenario", "SolverSettings"]
+__all__ = ["BrakeCommand", "CommandStep", "Scenario", "SolverSettings"]
+
+
+class CommandStep(Component):
+    """One step of a schedule of driver's commands (:mod:`brakewave.physics.commands`)."""
+
+    time: Time = Field(..., ge=0.0, le=3600.0, description="Time of the step [s].")
+    action: Literal["emergency", "service", "release"] = Field(
+        ..., description="Emergency, service application (graduated further) or release."
+    )
+    reduction: Pressure = Field(
+        0.0,
+        ge=0.0,
+        le=5.0e5,
+        description="Brake-pipe pressure reduction [Pa]: for 'service' the reduction reached "
+        "(0.5–1.5 bar; 1.5 bar = full service, physics.md §1.1); for 'release' the reduction "
+        "that remains (0 = full release).",
+    )
+    rate: quantity("Pa/s") | None = Field(
+        None,
+        gt=0.0,
+        description="Rate of the brake-pipe drop [Pa/s] ('0.01 bar/s'); below the "
+        "distributor's insensitivity limit a service step does not brake. None: a normal, "
+        "fast application.",
+    )
 
 
 class BrakeCommand(Component):
@@ -25,9 +49,14 @@ class BrakeCommand(Component):
 
     ``transmission = "ep"`` (electro-pneumatic brake) commands every distributor at once,
     ``ep_delay`` after the command, instead of by the pneumatic wave (physics.md §1.7).
+
+    ``kind = "schedule"`` runs the ``schedule`` of steps instead (emergency, service
+    application, graduated application, graduated or full release, at any times); service and
+    release steps travel at ``service_propagation_speed``. ``time`` is then ignored: distances
+    and times are counted from the first step.
     """
 
-    kind: Literal["emergency"] = "emergency"
+    kind: Literal["emergency", "schedule"] = "emergency"
     time: Time = Field(0.0, ge=0.0, le=3600.0, description="Time of the command [s].")
     position: int = Field(
         1, ge=1, description="Vehicle holding the driver's brake valve (1 = front) [-]."
@@ -39,6 +68,16 @@ class BrakeCommand(Component):
         description="Braking-wave propagation velocity [m/s]; 250 m/s, UIC 540 minimum for an "
         "emergency application (physics.md §1.5).",
     )
+    service_propagation_speed: Speed = Field(
+        180.0,
+        gt=0.0,
+        le=400.0,
+        description="Propagation velocity of a service or release command [m/s]; 180 m/s, a "
+        "choice within the 150–200 m/s assumed for service braking (physics.md §1.5).",
+    )
+    schedule: list[CommandStep] = Field(
+        default_factory=list, description="Steps of a 'schedule' command, in time order."
+    )
     transmission: Literal["pneumatic", "ep"] = Field(
         "pneumatic", description="How the command reaches the distributors."
     )
@@ -49,6 +88,24 @@ class BrakeCommand(Component):
         description="Electrical and valve delay of the EP command [s]; 0.2 s, a choice within "
         "0.1–0.5 s (physics.md §1.7).",
     )
+
+    @model_validator(mode="after")
+    def _check(self) -> BrakeCommand:
+        if self.kind == "schedule" and not self.schedule:
+            raise ValueError(
+                "a 'schedule' command needs at least one [[brake_command.schedule]] step"
+            )
+        if self.kind == "emergency" and self.schedule:
+            raise ValueError("steps are given but kind is 'emergency'; set kind = 'schedule'")
+        times = [step.time for step in self.schedule]
+        if times != sorted(times):
+            raise ValueError("schedule steps must be in time order")
+        return self
+
+    @property
+    def start_time(self) -> float:
+        """Time of the first command [s]."""
+        return self.schedule[0].time if self.kind == "schedule" else self.time
 
 
 class SolverSettings(Component):

@@ -102,7 +102,9 @@ def _build_result(
     acceleration, coupling, brake, pressure, _ = samples
     deflection = raw.y[:, 1:n]
     position = vehicle_positions(raw.y, n)
-    metrics = compute_metrics(problem, raw, acceleration, coupling, scenario.brake_command.time)
+    metrics = compute_metrics(
+        problem, raw, acceleration, coupling, scenario.brake_command.start_time
+    )
     stats = SolverStats(
         accepted_steps=raw.accepted_steps,
         rejected_steps=raw.rejected_steps,

@@ -62,8 +62,9 @@ class FillingTable(Component):
 BRAKE_POSITIONS: dict[str, dict[str, float]] = {
     # Filling times to the maximum (UIC 543 summary, physics.md §1.3: P 3–5 s, G 18–30 s);
     # the first phase as in our P default (choice).
-    "P": {"filling_time": 4.0, "first_phase_time": 0.5},
-    "G": {"filling_time": 24.0, "first_phase_time": 0.5},
+    # Release times (max → ~0.4 bar) as midpoints of P 15–20 s, G 45–60 s (same source).
+    "P": {"filling_time": 4.0, "first_phase_time": 0.5, "release_time": 18.0},
+    "G": {"filling_time": 24.0, "first_phase_time": 0.5, "release_time": 50.0},
 }
 """Registry: brake position → its default filling-diagram times [s]."""
 
@@ -121,6 +122,33 @@ class Distributor(Component):
         description="Time from the distributor's start to max_pressure (to 95 % for the "
         "exponential shape) [s]; default from brake_position: P 4 s, G 24 s (physics.md §1.3).",
         validate_default=False,
+    )
+    release_time: Time = Field(
+        None,
+        gt=0.0,
+        le=300.0,
+        description="Time to release from max_pressure to 0 [s]; default from brake_position: "
+        "P 18 s, G 50 s (midpoints of 15–20 s and 45–60 s, physics.md §1.3).",
+        validate_default=False,
+    )
+    full_service_reduction: Pressure = Field(
+        1.5e5,
+        gt=0.0,
+        le=5.0e5,
+        description="Brake-pipe reduction of a full service application [Pa]; 1.5 bar "
+        "(physics.md §1.1).",
+    )
+    minimum_reduction: Pressure = Field(
+        0.3e5,
+        ge=0.0,
+        le=5.0e5,
+        description="Smallest reduction that applies the brake [Pa]; 0.3 bar (physics.md §1.1).",
+    )
+    insensitivity_rate: quantity("Pa/s") = Field(
+        0.3e5 / 60.0,
+        ge=0.0,
+        description="Brake-pipe drop rate below which the distributor does not apply [Pa/s]; "
+        "0.3 bar in 60 s (UIC 541-1 summary, physics.md §1.6).",
     )
     shape: Literal["linear", "exponential"] = Field(
         "linear", description="Shape of the rise after the first phase."

@@ -1,0 +1,126 @@
+"""The distributor's response to a schedule of commands (brakewave.physics.commands)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import brakewave as bw
+from brakewave.assembly import assemble, command_delays
+from brakewave.physics.commands import Rates, Target, pressure_path, service_target
+from brakewave.scenario import BrakeCommand
+
+P_MAX = 3.8e5
+RATES = Rates(  # the P diagram: 10 % in 0.5 s, then to 3.8 bar at 4 s; release in 18 s
+    first_phase_level=0.1 * P_MAX,
+    first_phase_rate=0.1 * P_MAX / 0.5,
+    application_rate=0.9 * P_MAX / 3.5,
+    release_rate=P_MAX / 18.0,
+)
+
+
+def _at(path, t):
+    return float(np.interp(t, *path))
+
+
+def test_service_target_follows_the_reduction():
+    """p = p_max · ΔBP / 1.5 bar (2.53 bar per bar for 3.8 bar, physics.md §1.2), capped at
+    p_max; below the 0.3 bar minimum reduction nothing happens (physics.md §1.1)."""
+    assert service_target(0.2e5, P_MAX, 1.5e5, 0.3e5) == 0.0
+    assert_allclose(service_target(0.5e5, P_MAX, 1.5e5, 0.3e5), 3.8e5 / 3, rtol=1e-12)
+    assert_allclose(service_target(0.5e5, P_MAX, 1.5e5, 0.3e5) / 0.5, 2.533e5, rtol=2e-4)
+    assert service_target(2.0e5, P_MAX, 1.5e5, 0.3e5) == P_MAX
+
+
+def test_an_emergency_alone_reproduces_the_filling_diagram():
+    path = pressure_path([Target(1.0, P_MAX, lowers=False)], RATES)
+    assert_allclose(path[0], [1.0, 1.5, 5.0], rtol=1e-12)  # rounding only
+    assert_allclose(path[1], [0.0, 0.1 * P_MAX, P_MAX], rtol=1e-12)
+
+
+def test_graduated_application_and_release():
+    targets = [
+        Target(0.0, P_MAX / 3, lowers=False),  # 0.5 bar reduction
+        Target(10.0, 2 * P_MAX / 3, lowers=False),  # graduated further: 1.0 bar
+        Target(20.0, 0.2 * P_MAX, lowers=True),  # graduated release
+        Target(40.0, 0.0, lowers=True),  # full release
+    ]
+    path = pressure_path(targets, RATES)
+    assert_allclose(_at(path, 9.9), P_MAX / 3, rtol=1e-12)
+    assert_allclose(_at(path, 19.9), 2 * P_MAX / 3, rtol=1e-12)
+    # release at p_max / 18 s from 2/3 p_max to 0.2 p_max takes (2/3 − 0.2) · 18 s = 8.4 s
+    assert_allclose(_at(path, 20.0 + 8.4), 0.2 * P_MAX, rtol=1e-12)
+    assert_allclose(_at(path, 24.2), 2 * P_MAX / 3 - 4.2 * RATES.release_rate, rtol=1e-12)
+    assert _at(path, 60.0) == 0.0
+
+
+def test_a_command_interrupts_the_movement():
+    """A release arriving during the rise starts from the pressure reached then."""
+    path = pressure_path([Target(0.0, P_MAX, lowers=False), Target(2.0, 0.0, lowers=True)], RATES)
+    at_2s = 0.1 * P_MAX + RATES.application_rate * 1.5
+    assert_allclose(_at(path, 2.0), at_2s, rtol=1e-12)
+    assert_allclose(_at(path, 2.0 + at_2s / RATES.release_rate), 0.0, atol=1e-6)
+    assert np.max(path[1]) == pytest.approx(at_2s, rel=1e-12)
+
+
+def test_a_service_step_never_lowers_the_pressure():
+    path = pressure_path(
+        [Target(0.0, P_MAX, lowers=False), Target(10.0, P_MAX / 3, lowers=False)], RATES
+    )
+    assert _at(path, 30.0) == P_MAX
+
+
+def _coaches(command: BrakeCommand):
+    scenario = bw.load_scenario("coaches-10x30t")
+    return scenario.model_copy(update={"brake_command": command, "initial_speed": 120 / 3.6})
+
+
+def test_a_slow_brake_pipe_drop_does_not_brake():
+    """Insensitivity: 0.5 bar at 0.004 bar/s (slower than 0.3 bar in 60 s, physics.md §1.6)
+    leaves the brakes off; the same reduction at 0.1 bar/s applies them."""
+    slow = BrakeCommand(
+        kind="schedule",
+        schedule=[{"time": 0, "action": "service", "reduction": "0.5 bar", "rate": "0.004 bar/s"}],
+    )
+    fast = BrakeCommand(
+        kind="schedule",
+        schedule=[{"time": 0, "action": "service", "reduction": "0.5 bar", "rate": "0.1 bar/s"}],
+    )
+    problem = assemble(_coaches(slow))
+    assert np.all(problem.fill_f == 0.0)
+    assert np.max(assemble(_coaches(fast)).fill_f) == pytest.approx(1 / 3, rel=1e-12)
+
+
+def test_service_commands_travel_slower_than_emergency():
+    """Service wave 180 m/s, emergency 250 m/s (physics.md §1.5)."""
+    scenario = _coaches(BrakeCommand(kind="schedule", schedule=[{"time": 0, "action": "release"}]))
+    emergency = command_delays(scenario)
+    service = command_delays(scenario, scenario.brake_command.service_propagation_speed)
+    assert_allclose(service, emergency * 250.0 / 180.0, rtol=1e-12)
+
+
+def test_schedule_validation():
+    with pytest.raises(ValueError, match="at least one"):
+        BrakeCommand(kind="schedule")
+    with pytest.raises(ValueError, match="time order"):
+        BrakeCommand(
+            kind="schedule",
+            schedule=[{"time": 5, "action": "release"}, {"time": 1, "action": "release"}],
+        )
+    with pytest.raises(ValueError, match="kind = 'schedule'"):
+        BrakeCommand(schedule=[{"time": 0, "action": "emergency"}])
+
+
+def test_the_service_case_runs_and_balances():
+    """The packaged schedule (service, graduated, releases, emergency) closes its energy
+    audit like the founding cases, and both engines agree on it (0.5 % as there)."""
+    scenario = bw.load_scenario("coaches-10x30t-service")
+    fast, ref = bw.simulate(scenario), bw.simulate(scenario, engine="scipy")
+    assert fast.metrics.stopped and abs(fast.metrics.energy["residual"]) < 1e-6
+    assert_allclose(fast.metrics.stopping_distance, ref.metrics.stopping_distance, rtol=5e-3)
+    scale = max(fast.metrics.max_compression.max(), fast.metrics.max_tension.max())
+    assert_allclose(fast.metrics.max_tension, ref.metrics.max_tension, atol=5e-3 * scale)
+    pressure = fast.brake_cylinder_pressure[:, 0]
+    released = (fast.time > 42.0) & (fast.time < 45.0)
+    assert np.all(pressure[released] == 0.0)  # fully released before the emergency
