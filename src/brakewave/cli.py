@@ -5,6 +5,9 @@
     brakewave run [SCENARIO] [-o DIR] [--engine fast|scipy] [--tolerance X]
     brakewave compare A B ... [-o DIR]
     brakewave cases
+    brakewave report DIR [-o FILE]
+    brakewave study STUDY.toml [-o DIR] [--workers N] [--scheduler ADDRESS]
+    brakewave stopping-distance SCENARIO [--json]
     brakewave --version
 
 A user mistake (bad scenario, missing file, bad option value) prints one line
@@ -139,6 +142,10 @@ EngineOption = Annotated[
     Engine | None,
     typer.Option("--engine", help="Integration engine (default: the scenario's)."),
 ]
+ReportOption = Annotated[
+    bool,
+    typer.Option("--report", help="Also write report.html, a self-contained HTML report."),
+]
 ToleranceOption = Annotated[
     float | None,
     typer.Option(
@@ -265,6 +272,7 @@ def run(
     ] = None,
     engine: EngineOption = None,
     tolerance: ToleranceOption = None,
+    report: ReportOption = False,
 ) -> None:
     """Simulate one scenario: summary table, CSV/Parquet tables, summary.json and figures."""
     loaded = _load(scenario)
@@ -272,6 +280,10 @@ def run(
     _check_output(directory)
     result = _simulate(loaded, engine, tolerance)
     payloads = _render(result)
+    if report:
+        from brakewave.report import render_run_report, report_payload
+
+        payloads |= report_payload(render_run_report(result))
     stdout.print(_summary_table(result))
     _print_written(_write(directory, payloads), directory)
 
@@ -347,6 +359,7 @@ def compare(
     ] = OUTPUT_ROOT / "comparison",
     engine: EngineOption = None,
     tolerance: ToleranceOption = None,
+    report: ReportOption = False,
 ) -> None:
     """Simulate several scenarios and compare their peak coupling forces along the train."""
     from brakewave.io.results_files import render_comparison
@@ -361,6 +374,10 @@ def compare(
     payloads["comparison_peaks.png"] = _figures(
         lambda p: p.render_comparison_figure(results, labels)
     )
+    if report:
+        from brakewave.report import render_comparison_report, report_payload
+
+        payloads |= report_payload(render_comparison_report(results, labels))
     stdout.print(_peaks_table(results, labels))
     _print_written(_write(output, payloads), output)
 

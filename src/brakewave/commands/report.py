@@ -1,0 +1,51 @@
+"""``brakewave report DIR``: rebuild the HTML report of a run from its output directory.
+
+The report is made from the files ``brakewave run`` wrote (``summary.json``,
+``vehicles.parquet``, ``couplings.parquet``, ``peaks.csv``); nothing is simulated again. It is
+written atomically to ``DIR/report.html`` (or ``--output``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+__all__ = ["register"]
+
+
+def report(
+    directory: Annotated[
+        Path, typer.Argument(help="Output directory of `brakewave run` (holds summary.json).")
+    ],
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Report file [default: DIR/report.html]."),
+    ] = None,
+) -> None:
+    """Write a self-contained HTML report of a run from its output directory."""
+    from brakewave.cli import RunFailure, UserError, stdout
+    from brakewave.io.results_files import atomic_write_bytes
+    from brakewave.report import REPORT_FILE, render_run_data, run_data_from_directory
+    from brakewave.report.data import ReportInputError
+
+    if not directory.is_dir():
+        raise UserError(f"{directory}: not a directory")
+    target = output if output is not None else directory / REPORT_FILE
+    if target.is_dir():
+        raise UserError(f"{target}: is a directory")
+    try:
+        html = render_run_data(run_data_from_directory(directory))
+    except ReportInputError as error:
+        raise UserError(str(error)) from error
+    try:
+        atomic_write_bytes(target, html.encode("utf-8"))
+    except OSError as error:
+        raise RunFailure(f"cannot write {target}: {error.strerror or error}") from error
+    stdout.print(f"wrote {target}", markup=False, highlight=False)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``report`` to the ``brakewave`` command."""
+    app.command(name="report")(report)

@@ -1,0 +1,341 @@
+"""The report of one run: a self-contained HTML page (pure functions, data → HTML string).
+
+Sections: the scenario in words and as a drawing of the composition; the key figures; force in
+every coupling against time (per-coupling toggles, the braking phases marked); peak compression
+and tension along the train; speed and distance against time; cylinder pressure over time and
+position as a heat map (the braking wave); the braking phases; the energy audit; provenance.
+Display units: kN, km/h, bar, kJ; the data stay SI.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+
+from brakewave.report.charts import Marker, Series, figure, heat_map, legend, line_chart, palette
+from brakewave.report.composition import composition_svg, scenario_text
+from brakewave.report.data import RunData, run_data_from_result
+from brakewave.report.html import card, cards, esc, fmt, page, section, table
+
+__all__ = ["render_run_data", "render_run_report"]
+
+KN, BAR, KMH = 1.0e3, 1.0e5, 3.6  # display scales: N/kN, Pa/bar, (km/h)/(m/s)
+
+
+def render_run_report(result: Any) -> str:
+    """The HTML report of a :class:`~brakewave.results.Result` (one self-contained page)."""
+    return render_run_data(run_data_from_result(result))
+
+
+def render_run_data(data: RunData) -> str:
+    """The HTML report of one run from its :class:`~brakewave.report.data.RunData`."""
+    sections = [
+        section("Scenario", scenario_text(data.scenario) + composition_svg(data.scenario)),
+        section("Key figures", key_figures(data), anchor="key-figures"),
+        coupling_section(data),
+        section("Peak forces along the train", peaks_figure(data, "peaks")),
+        section("Speed and distance", motion_figures(data)),
+        section("Braking wave", pressure_figure(data), lead=_wave_lead(data)),
+        section("Braking phases", phases_table(data)),
+        section("Energy audit", energy_table(data.summary), lead=_energy_lead(data.summary)),
+        section("Provenance", provenance_block(data.summary)),
+    ]
+    version = data.summary.get("provenance", {}).get("version", "")
+    return page(
+        f"brakewave run: {data.name}",
+        "Longitudinal dynamics during braking. Positive coupling force = compression (buffers), "
+        "negative = tension (draw gear); vehicles and couplings numbered from the front.",
+        sections,
+        footer=f"brakewave {version}",
+    )
+
+
+def phase_markers(data: RunData) -> list[Marker]:
+    """Braking-phase instants: command, first phase over (last vehicle), all brakes effective,
+    all forces equal, stop."""
+    command = data.scenario.brake_command.time
+    s = data.summary
+    stop = s.get("stopping_time")
+    return [
+        Marker(command, "①"),
+        Marker(float(np.nanmax(data.first_phase_end_time)), "②"),
+        Marker(float(np.nanmax(data.brake_effective_time)), "③"),
+        Marker(_float(s.get("all_forces_equal_time")), "④"),
+        Marker(command + stop if stop is not None else float("nan"), "⑤"),
+    ]
+
+
+#: What each phase marker stands for.
+PHASE_NAMES = (
+    "brake command",
+    "first filling phase over (last vehicle)",
+    "all brakes effective",
+    "all forces equal",
+    "standstill",
+)
+
+
+def onset_end(data: RunData) -> float:
+    """End of the "onset of braking" window [s]: twice the all-forces-equal time, at least
+    5 s, at most the end of the run."""
+    equal = _float(data.summary.get("all_forces_equal_time"))
+    equal = 0.0 if np.isnan(equal) else equal
+    return min(float(data.time[-1]), max(2.0 * equal, 5.0))
+
+
+def _float(value: Any) -> float:
+    """``value`` as a float, NaN for None."""
+    return float("nan") if value is None else float(value)
+
+
+def key_figures(data: RunData) -> str:
+    """Cards with the headline numbers of the run."""
+    s = data.summary
+    return cards(
+        [
+            card("stopping distance", fmt(s["stopping_distance"], ",.1f", unit="m")),
+            card("stopping time", fmt(s["stopping_time"], ",.2f", unit="s")),
+            card(
+                "max compression",
+                fmt(s["max_compression"], ",.1f", KN, "kN"),
+                _where(s, "max_compression"),
+            ),
+            card("max tension", fmt(s["max_tension"], ",.1f", KN, "kN"), _where(s, "max_tension")),
+            card("max deceleration", fmt(s["max_deceleration"], ".3f", unit="m/s²")),
+            card("all forces equal", fmt(s["all_forces_equal_time"], ".2f", unit="s")),
+            card("energy residual", fmt(s["energy_residual"], ".1e"), "relative to initial KE"),
+        ]
+    )
+
+
+def _where(summary: dict[str, Any], name: str) -> str:
+    """ "coupling j at t s" for a peak, or "" when the train has no coupling."""
+    j, t = summary.get(f"{name}_coupling"), summary.get(f"{name}_time")
+    return "" if j is None else f"coupling {j} at {fmt(t, '.2f')} s"
+
+
+def coupling_series(data: RunData) -> list[Series]:
+    """One series per coupling: force [kN] against time [s]."""
+    colours = palette(data.coupling_force.shape[1])
+    return [
+        Series(f"c{j + 1}", f"coupling {j + 1}", data.time, data.coupling_force[:, j] / KN, c)
+        for j, c in enumerate(colours)
+    ]
+
+
+def coupling_section(data: RunData) -> str:
+    """Coupling forces: the onset of braking and the whole run, one legend toggling both."""
+    if data.coupling_force.shape[1] == 0:
+        return section("Coupling forces", "<p>One vehicle: no coupling.</p>")
+    series, markers = coupling_series(data), phase_markers(data)
+    t0, t1 = float(data.time[0]), onset_end(data)
+    kwargs = {"xlabel": "time [s]", "ylabel": "coupling force [kN]", "zero": True}
+    onset = line_chart(
+        series,
+        title="Coupling forces, onset of braking",
+        chart_id="forces-onset",
+        markers=markers,
+        xlim=(t0, t1),
+        **kwargs,
+    )
+    whole = line_chart(
+        series, title="Coupling forces, whole run", chart_id="forces-all", markers=markers, **kwargs
+    )
+    body = (
+        legend(series, toggles=True)
+        + figure(onset, f"Onset of braking (to {t1:.3g} s). Markers: {_marker_text(data)}.")
+        + figure(whole, "The whole run, to standstill.")
+    )
+    return (
+        '<section id="coupling-forces" data-toggle-scope><h2>Coupling forces</h2>'
+        '<p class="lead">Force in every coupling against time; click a coupling to hide or '
+        f"show it.</p>{body}</section>"
+    )
+
+
+def _marker_text(data: RunData) -> str:
+    """The phase markers spelt out with their times."""
+    return "; ".join(
+        f"{m.label} {name} {fmt(m.x, '.2f')} s"
+        for m, name in zip(phase_markers(data), PHASE_NAMES, strict=True)
+    )
+
+
+def peaks_figure(data: RunData, chart_id: str) -> str:
+    """Peak compression (+) and tension (−) per coupling [kN]."""
+    n = data.max_compression.size
+    if n == 0:
+        return "<p>One vehicle: no coupling.</p>"
+    couplings = np.arange(1, n + 1, dtype=float)
+    series = [
+        Series(
+            "comp", "max compression", couplings, data.max_compression / KN, "#1f77b4", markers=True
+        ),
+        Series(
+            "tens",
+            "max tension (negative)",
+            couplings,
+            -data.max_tension / KN,
+            "#d62728",
+            dash="6 3",
+            markers=True,
+        ),
+    ]
+    svg = line_chart(
+        series,
+        title="Peak coupling forces along the train",
+        chart_id=chart_id,
+        xlabel="coupling (1 = front)",
+        ylabel="peak force [kN]",
+        zero=True,
+    )
+    return figure(
+        svg,
+        "Largest compression (positive) and tension (negative) in each coupling over the run.",
+        legend(series, toggles=True),
+        scope=True,
+    )
+
+
+def motion_figures(data: RunData) -> str:
+    """Speed of every vehicle [km/h] and distance of the front vehicle [m] against time."""
+    colours = palette(data.n_vehicles)
+    speed = [
+        Series(f"v{i + 1}", f"vehicle {i + 1}", data.time, data.speed[:, i] * KMH, c)
+        for i, c in enumerate(colours)
+    ]
+    start = data.position[0, 0]
+    distance = [
+        Series("x1", "vehicle 1 (front)", data.time, data.position[:, 0] - start, "#102a43")
+    ]
+    markers = phase_markers(data)[-1:]
+    left = line_chart(
+        speed,
+        title="Speed",
+        chart_id="speed",
+        xlabel="time [s]",
+        ylabel="speed [km/h]",
+        zero=True,
+        markers=markers,
+    )
+    right = line_chart(
+        distance,
+        title="Distance",
+        chart_id="distance",
+        xlabel="time [s]",
+        ylabel="distance covered [m]",
+        zero=True,
+        markers=markers,
+    )
+    return figure(
+        left, "Speed of every vehicle.", legend(speed, toggles=True), scope=True
+    ) + figure(right, "Distance covered by the front vehicle since the start of the run.")
+
+
+def _wave_lead(data: RunData) -> str:
+    """The sentence above the heat map."""
+    return (
+        "Brake cylinder pressure of every vehicle (rows, 1 = front) over time: the braking wave "
+        "runs down the train. White dots: the instant each vehicle's brake force becomes positive."
+    )
+
+
+def pressure_figure(data: RunData) -> str:
+    """Heat map of cylinder pressure [bar] over time and vehicle, brake onsets as dots."""
+    svg = heat_map(
+        data.time,
+        data.brake_cylinder_pressure / BAR,
+        title="Brake cylinder pressure",
+        xlabel="time [s]",
+        ylabel="vehicle (1 = front)",
+        colour_label="cylinder pressure [bar]",
+        chart_id="pressure",
+        overlay=data.brake_effective_time,
+        xlim=(float(data.time[0]), onset_end(data)),
+    )
+    return figure(
+        svg,
+        f"Onset of braking (to {onset_end(data):.3g} s; the pressures stay constant after). Mean "
+        "pressure in each time bucket; colour scale from 0 to the maximum.",
+    )
+
+
+def phases_table(data: RunData) -> str:
+    """Per vehicle: first phase over and brake effective [s]; then the train's phase instants."""
+    rows = [
+        (str(i + 1), data.scenario.train.vehicles[i].name, fmt(a, ".3f"), fmt(b, ".3f"))
+        for i, (a, b) in enumerate(
+            zip(data.first_phase_end_time, data.brake_effective_time, strict=True)
+        )
+    ]
+    per_vehicle = table(
+        ("vehicle", "name", "first phase over [s]", "brake effective [s]"),
+        rows,
+        (True, False, True, True),
+    )
+    instants = table(
+        ("instant", "time [s]"),
+        [
+            (f"{m.label} {name}", fmt(m.x, ".3f"))
+            for m, name in zip(phase_markers(data), PHASE_NAMES, strict=True)
+        ],
+        (False, True),
+    )
+    return f'<div class="grid2"><div>{instants}</div><div>{per_vehicle}</div></div>'
+
+
+ENERGY_LABELS = {
+    "initial_kinetic_energy": "initial kinetic energy",
+    "kinetic_energy_lost": "kinetic energy lost",
+    "brake_work": "work of the brakes",
+    "resistance_work": "work of the running resistance",
+    "gravity_work": "work of gravity",
+    "coupling_work": "work of the couplings",
+    "coupling_stored": "  stored in the couplings at the end",
+    "coupling_dissipated": "  dissipated in the couplings",
+}
+
+
+def energy_table(summary: dict[str, Any]) -> str:
+    """The energy audit [kJ] with each term's share of the initial kinetic energy."""
+    energy = summary.get("energy") or {}
+    initial = energy.get("initial_kinetic_energy") or float("nan")
+    rows = [
+        (label, fmt(energy.get(key), ",.3f", 1e3), fmt(_share(energy.get(key), initial), ".4g"))
+        for key, label in ENERGY_LABELS.items()
+    ]
+    rows.append(("relative residual (ΔKE − ΣW) / KE₀", fmt(energy.get("residual"), ".2e"), ""))
+    return table(("term", "energy [kJ]", "share of KE₀ [%]"), rows, (False, True, True))
+
+
+def _share(value: float | None, initial: float) -> float | None:
+    """``value`` as a percentage of ``initial``."""
+    return None if value is None else 100.0 * value / initial
+
+
+def _energy_lead(summary: dict[str, Any]) -> str:
+    """The sentence above the energy table."""
+    return (
+        "Kinetic energy lost against the work of the brakes, the running resistance, gravity "
+        "and the couplings; the residual measures the integration error."
+    )
+
+
+def provenance_block(summary: dict[str, Any]) -> str:
+    """Versions, engine, tolerance, seed, solver cost, and the resolved scenario as JSON."""
+    p = dict(summary.get("provenance") or {})
+    scenario = p.pop("scenario", None)
+    rows = [(str(k), str(v)) for k, v in p.items()]
+    rows += [
+        ("accepted steps", str(summary.get("steps"))),
+        ("rejected steps", str(summary.get("rejected_steps"))),
+        ("right-hand-side evaluations", str(summary.get("rhs_evaluations"))),
+        ("wall time [s]", fmt(summary.get("wall_time"), ".3f")),
+    ]
+    text = json.dumps(scenario, indent=2, ensure_ascii=False)
+    return (
+        table(("field", "value"), rows, (False, False))
+        + f"<details><summary>resolved scenario (JSON)</summary><pre>{esc(text)}</pre></details>"
+    )

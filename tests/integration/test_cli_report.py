@@ -1,0 +1,66 @@
+"""``brakewave report DIR`` end to end: rebuilt from the files of ``brakewave run``."""
+
+from __future__ import annotations
+
+import pytest
+from typer.testing import CliRunner
+
+from brakewave.cli import app
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory):
+    """Output directory of one ``brakewave run``."""
+    directory = tmp_path_factory.mktemp("run") / "out"
+    result = CliRunner().invoke(app, ["run", "coaches-10x30t", "-o", str(directory)])
+    assert result.exit_code == 0, result.output
+    return directory
+
+
+def test_report_from_run_directory(run_dir) -> None:
+    result = CliRunner().invoke(app, ["report", str(run_dir)])
+    assert result.exit_code == 0, result.output
+    html = (run_dir / "report.html").read_text(encoding="utf-8")
+    assert "brakewave run: coaches-10x30t" in html
+    assert "https://" not in html and "http://" not in html
+    assert not list(run_dir.glob(".report.html.*"))  # no temporary file left behind
+
+
+def test_report_to_chosen_file(run_dir, tmp_path) -> None:
+    target = tmp_path / "r.html"
+    result = CliRunner().invoke(app, ["report", str(run_dir), "-o", str(target)])
+    assert result.exit_code == 0, result.output
+    assert target.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+
+
+def test_not_a_run_directory_is_a_user_error(tmp_path) -> None:
+    result = CliRunner().invoke(app, ["report", str(tmp_path)])
+    assert result.exit_code == 2
+    assert "not a brakewave run directory" in result.output
+    assert not (tmp_path / "report.html").exists()
+
+
+def test_missing_directory_is_a_user_error(tmp_path) -> None:
+    result = CliRunner().invoke(app, ["report", str(tmp_path / "nope")])
+    assert result.exit_code == 2
+    assert "not a directory" in result.output
+
+
+def test_run_and_compare_with_report(tmp_path) -> None:
+    """``run --report`` and ``compare --report`` add report.html to their other outputs, and
+    the run report equals the one rebuilt from the directory by ``report DIR``."""
+    run_out = tmp_path / "run"
+    result = CliRunner().invoke(app, ["run", "coaches-10x30t", "-o", str(run_out), "--report"])
+    assert result.exit_code == 0, result.output
+    fresh = (run_out / "report.html").read_text(encoding="utf-8")
+    assert (run_out / "summary.json").exists() and "<svg" in fresh
+    rebuilt = tmp_path / "rebuilt.html"
+    assert CliRunner().invoke(app, ["report", str(run_out), "-o", str(rebuilt)]).exit_code == 0
+    assert rebuilt.read_text(encoding="utf-8") == fresh
+    compare_out = tmp_path / "compare"
+    result = CliRunner().invoke(
+        app, ["compare", "coaches-10x30t", "loco120-9x30t", "-o", str(compare_out), "--report"]
+    )
+    assert result.exit_code == 0, result.output
+    html = (compare_out / "report.html").read_text(encoding="utf-8")
+    assert "loco120-9x30t" in html and "coaches-10x30t" in html

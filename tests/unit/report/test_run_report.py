@@ -1,0 +1,108 @@
+"""The run report: every section present, no external URL, names escaped, and the report
+rebuilt from an output directory equals the one made from the result."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+import brakewave as bw
+from brakewave.report import (
+    render_run_data,
+    render_run_report,
+    report_payload,
+    run_data_from_directory,
+)
+from brakewave.report.data import ReportInputError
+
+SECTIONS = (
+    "Scenario",
+    "Key figures",
+    "Coupling forces",
+    "Peak forces along the train",
+    "Speed and distance",
+    "Braking wave",
+    "Braking phases",
+    "Energy audit",
+    "Provenance",
+)
+EXTERNAL = re.compile(r"""(?:src|href)\s*=\s*["']?(?!data:|#)[a-z]+:|url\((?!#|data:)|@import""")
+
+
+@pytest.fixture(scope="module")
+def result(founding_fast) -> bw.Result:
+    """The founding case."""
+    return founding_fast["coaches-10x30t"]
+
+
+@pytest.fixture(scope="module")
+def html(result) -> str:
+    """Its report."""
+    return render_run_report(result)
+
+
+def test_every_section_is_present(html: str) -> None:
+    for title in SECTIONS:
+        assert f"<h2>{title}</h2>" in html
+
+
+def test_one_toggle_and_one_trace_per_coupling(html: str, result) -> None:
+    n = result.n_couplings
+    for j in range(1, n + 1):
+        assert html.count(f'data-toggle="c{j}"') == 1
+        assert html.count(f'data-series="c{j}"') == 2  # onset and whole-run charts
+
+
+def test_charts_and_composition_are_there(html: str, result) -> None:
+    for chart in (
+        "composition",
+        "forces-onset",
+        "forces-all",
+        "peaks",
+        "speed",
+        "distance",
+        "pressure",
+    ):
+        assert f'data-chart="{chart}"' in html
+    assert html.count('class="vehicle"') == result.n_vehicles
+    assert html.count('class="coupling"') == result.n_couplings
+
+
+def test_no_external_resource(html: str) -> None:
+    assert not EXTERNAL.search(html)
+    assert "http://" not in html and "https://" not in html
+
+
+def test_report_is_small(html: str) -> None:
+    # hand-written SVG with thinned series: well under a megabyte for the founding case
+    assert len(html.encode("utf-8")) < 1_000_000
+
+
+def test_names_and_descriptions_are_escaped(make_scenario) -> None:
+    evil = "<script>alert('x')</script>"
+    scenario = make_scenario(n=2, name=evil, description=f"see https://doi.org/x {evil}")
+    html = render_run_report(bw.simulate(scenario))
+    assert evil not in html
+    assert "&lt;script&gt;alert(&#x27;x&#x27;)&lt;/script&gt;" in html
+    assert html.count("<script>") == 1  # only the report's own script
+    assert 'href="https' not in html  # a URL in a description stays text
+
+
+def test_single_vehicle_report(make_scenario) -> None:
+    html = render_run_report(bw.simulate(make_scenario(n=1)))
+    assert "One vehicle: no coupling." in html
+
+
+def test_rebuilt_from_directory_equals_fresh_report(result, html: str, tmp_path) -> None:
+    result.save(tmp_path)
+    assert render_run_data(run_data_from_directory(tmp_path)) == html
+
+
+def test_directory_without_outputs_is_rejected(tmp_path) -> None:
+    with pytest.raises(ReportInputError, match=r"missing summary\.json"):
+        run_data_from_directory(tmp_path)
+
+
+def test_payload_is_utf8(html: str) -> None:
+    assert report_payload(html) == {"report.html": html.encode("utf-8")}
