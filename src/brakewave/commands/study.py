@@ -1,0 +1,123 @@
+"""The ``brakewave study`` command: run a parameter sweep or Monte Carlo study.
+
+::
+
+    brakewave study STUDY.toml [-o DIR] [--workers N] [--scheduler ADDRESS]
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+__all__ = ["register"]
+
+_OUTPUT_ROOT = Path("brakewave-output")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``study`` command to ``app``."""
+    app.command(name="study")(study)
+
+
+def study(
+    study_file: Annotated[Path, typer.Argument(help="Study file (.toml).")],
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Output directory [default: brakewave-output/NAME]."),
+    ] = None,
+    workers: Annotated[
+        int | None,
+        typer.Option("--workers", min=1, help="Local worker processes [default: all cores]."),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option("--scheduler", help="Address of a Dask distributed scheduler."),
+    ] = None,
+) -> None:
+    """Run every variant of a study (resuming an interrupted one); table, summary, figures."""
+    from brakewave.cli import RunFailure, UserError, _check_output, _safe_name, _write, stderr
+    from brakewave.errors import ScenarioError
+    from brakewave.studies import ResumeError, count, load_study
+
+    try:
+        loaded = load_study(study_file)
+    except ScenarioError as error:
+        raise UserError(str(error)) from error
+    directory = output if output is not None else _OUTPUT_ROOT / _safe_name(loaded.name)
+    _check_output(directory)
+    stderr.print(f"study {loaded.name}: {count(loaded):,} variants", markup=False)
+    try:
+        run = _run(loaded, directory, workers, scheduler, stderr)
+    except (ResumeError, ScenarioError) as error:
+        raise UserError(str(error)) from error
+    except OSError as error:
+        raise RunFailure(f"cannot write {directory}: {error.strerror or error}") from error
+    _report(loaded, run, _write(directory, _outputs(loaded, run.table)), directory)
+
+
+def _run(loaded, directory: Path, workers, scheduler, console):
+    """Run the study with a progress bar (time left estimated from the finished chunks)."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from brakewave.studies import run_study
+
+    columns = (BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), TimeRemainingColumn())
+    with Progress("variants", *columns, console=console, transient=True) as bar:
+        task = bar.add_task("variants", total=None)
+
+        def update(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        return run_study(loaded, directory, workers=workers, scheduler=scheduler, progress=update)
+
+
+def _outputs(loaded, table) -> dict[str, bytes]:
+    """The results tables, summary.json and figures, in memory."""
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from brakewave.studies import render_analysis
+
+    parquet, csv = io.BytesIO(), io.StringIO()
+    table.to_parquet(parquet, index=False)
+    table.to_csv(csv, index=False)
+    payloads = {"results.parquet": parquet.getvalue(), "results.csv": csv.getvalue().encode()}
+    return payloads | render_analysis(table, loaded)
+
+
+def _report(loaded, run, paths, directory: Path) -> None:
+    """The statistics table and the files written."""
+    from rich.table import Table
+
+    from brakewave.cli import _print_written, stdout
+    from brakewave.studies import summary
+
+    content = summary(run.table, loaded)
+    table = Table(title=f"brakewave study: {loaded.name}")
+    for name in ("metric", "mean", "p5", "p50", "p95", "p99", "unit"):
+        table.add_column(name, justify="left" if name in ("metric", "unit") else "right")
+    for metric, stats in content["metrics"].items():
+        if stats["count"] and metric in content["units"]:
+            values = [f"{stats[k]:,.4g}" for k in ("mean", "p5", "p50", "p95", "p99")]
+            table.add_row(metric, *values, content["units"].get(metric, "-"))
+    table.caption = (
+        f"{len(run.table):,} variants ({run.computed} chunks computed, {run.reused} reused), "
+        f"seed {loaded.seed}"
+    )
+    stdout.print(table)
+    for metric, item in content["exceedance"].items():
+        probability = item["probability"]
+        shown = "n/a" if probability is None else f"{probability:.4f}"
+        stdout.print(f"P({metric} > {item['limit']:g}) = {shown}", markup=False)
+    _print_written(paths, directory)

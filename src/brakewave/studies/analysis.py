@@ -1,0 +1,190 @@
+"""Statistics and figures of a study table: summary statistics, percentiles, exceedance
+probabilities, histograms, a sensitivity (tornado) chart and scatter plots.
+
+The sensitivity of a metric to a parameter is Spearman's rank correlation coefficient ρ
+between the parameter's values and the metric over all variants (Saltelli et al., *Global
+Sensitivity Analysis: The Primer*, Wiley 2008, §1.2.3): ρ = +1 when the metric grows
+monotonically with the parameter, 0 when it does not depend on it in rank. Per-item parameters
+(one column per vehicle) are ranked column by column.
+
+Figures use :class:`matplotlib.figure.Figure` (no pyplot) and are returned as PNG bytes.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from brakewave.studies.evaluate import METRICS
+
+__all__ = [
+    "PERCENTILES",
+    "exceedance",
+    "histograms_figure",
+    "parameter_columns",
+    "render_analysis",
+    "scatter_figure",
+    "sensitivity",
+    "summary",
+    "tornado_figure",
+]
+
+#: Percentiles of every metric in ``summary.json`` [%].
+PERCENTILES = (1, 5, 50, 95, 99)
+_PLOTTED = ("stopping_distance", "max_compression", "max_tension", "max_deceleration", "max_jerk")
+_SENSITIVITY_OF = ("stopping_distance", "max_compression")
+_FIXED = {"variant", "sample", "composition", "status", "steps"}
+
+
+def parameter_columns(table: pd.DataFrame) -> list[str]:
+    """The varied numeric parameters of ``table`` (columns that are not metrics or ids and
+    take more than one value)."""
+    names = [c for c in table.columns if c not in _FIXED and c not in METRICS]
+    numeric = [c for c in names if pd.api.types.is_numeric_dtype(table[c])]
+    return [c for c in numeric if table[c].nunique(dropna=True) > 1]
+
+
+def _finite(values: pd.Series) -> np.ndarray:
+    array = values.to_numpy(dtype=float, na_value=np.nan)
+    return array[np.isfinite(array)]
+
+
+def _statistics(values: np.ndarray) -> dict[str, Any]:
+    if values.size == 0:
+        return {"count": 0}
+    stats: dict[str, Any] = {
+        "count": int(values.size),
+        "mean": float(np.mean(values)),
+        "std": float(np.std(values, ddof=1)) if values.size > 1 else 0.0,
+        "min": float(np.min(values)),
+        "max": float(np.max(values)),
+    }
+    for q, v in zip(PERCENTILES, np.percentile(values, PERCENTILES), strict=True):
+        stats[f"p{q}"] = float(v)
+    return stats
+
+
+def exceedance(table: pd.DataFrame, limits: Mapping[str, float]) -> dict[str, dict[str, Any]]:
+    """P(metric > limit) over the variants with a finite metric, for each limit [SI]."""
+    result = {}
+    for metric, limit in limits.items():
+        values = _finite(table[metric]) if metric in table else np.array([])
+        probability = float(np.mean(values > limit)) if values.size else None
+        result[metric] = {"limit": limit, "probability": probability, "count": int(values.size)}
+    return result
+
+
+def sensitivity(table: pd.DataFrame, metric: str) -> dict[str, float]:
+    """Spearman rank correlation of ``metric`` with each varied parameter [-]."""
+    ranks = {}
+    target = table[metric].rank()
+    for column in parameter_columns(table):
+        rho = table[column].rank().corr(target)
+        ranks[column] = float(rho) if rho is not None and math.isfinite(rho) else 0.0
+    return ranks
+
+
+def summary(table: pd.DataFrame, study: Any) -> dict[str, Any]:
+    """Contents of ``summary.json``: counts, statistics per metric, exceedance probabilities
+    and sensitivities (SI units; see :data:`~brakewave.studies.evaluate.METRICS`)."""
+    statuses = table["status"].value_counts().to_dict() if "status" in table else {}
+    return {
+        "study": study.name,
+        "study_file": study.file,
+        "seed": study.seed,
+        "output_step": study.output_step,
+        "variants": len(table),
+        "status": {str(k): int(v) for k, v in statuses.items()},
+        "units": {k: v for k, v in METRICS.items() if v is not None},
+        "metrics": {m: _statistics(_finite(table[m])) for m in METRICS if m in table},
+        "exceedance": exceedance(table, study.limits),
+        "sensitivity": {m: sensitivity(table, m) for m in _SENSITIVITY_OF if m in table},
+    }
+
+
+def _png(figure: Any) -> bytes:
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=100)
+    return buffer.getvalue()
+
+
+def histograms_figure(table: pd.DataFrame, limits: Mapping[str, float]) -> Any:
+    """Histograms of the main metrics, the limits as vertical lines."""
+    from matplotlib.figure import Figure
+
+    metrics = [m for m in _PLOTTED if m in table]
+    figure = Figure(figsize=(4 * len(metrics), 3.2), layout="constrained")
+    for axes, metric in zip(
+        figure.subplots(1, len(metrics), squeeze=False)[0], metrics, strict=True
+    ):
+        axes.hist(_finite(table[metric]), bins="auto", color="tab:blue", alpha=0.8)
+        if metric in limits:
+            axes.axvline(limits[metric], color="tab:red", linestyle="--", label="limit")
+            axes.legend()
+        axes.set_xlabel(f"{metric} [{METRICS[metric]}]")
+        axes.set_ylabel("variants")
+    return figure
+
+
+def tornado_figure(sensitivities: Mapping[str, Mapping[str, float]], top: int = 12) -> Any:
+    """Horizontal bars of the rank correlations, largest magnitude on top, per metric."""
+    from matplotlib.figure import Figure
+
+    metrics = list(sensitivities)
+    figure = Figure(figsize=(6 * max(len(metrics), 1), 0.35 * top + 1.5), layout="constrained")
+    for axes, metric in zip(
+        figure.subplots(1, max(len(metrics), 1), squeeze=False)[0], metrics, strict=False
+    ):
+        ranked = sorted(sensitivities[metric].items(), key=lambda kv: abs(kv[1]))[-top:]
+        names = [name for name, _ in ranked]
+        values = [value for _, value in ranked]
+        colours = ["tab:red" if v > 0 else "tab:blue" for v in values]
+        axes.barh(range(len(values)), values, color=colours)
+        axes.set_yticks(range(len(values)), names, fontsize=7)
+        axes.set_xlim(-1.0, 1.0)
+        axes.axvline(0.0, color="black", linewidth=0.8)
+        axes.set_xlabel(f"rank correlation with {metric} [-]")
+    return figure
+
+
+def scatter_figure(table: pd.DataFrame, sensitivities: Mapping[str, Mapping[str, float]]) -> Any:
+    """Each metric of the sensitivity chart against its most influential parameter."""
+    from matplotlib.figure import Figure
+
+    metrics = [m for m in sensitivities if sensitivities[m]]
+    figure = Figure(figsize=(5 * max(len(metrics), 1), 4), layout="constrained")
+    for axes, metric in zip(
+        figure.subplots(1, max(len(metrics), 1), squeeze=False)[0], metrics, strict=False
+    ):
+        parameter = max(sensitivities[metric], key=lambda name: abs(sensitivities[metric][name]))
+        axes.scatter(table[parameter], table[metric], s=6, alpha=0.5)
+        axes.set_xlabel(parameter)
+        axes.set_ylabel(f"{metric} [{METRICS[metric]}]")
+    return figure
+
+
+def render_analysis(table: pd.DataFrame, study: Any) -> dict[str, bytes]:
+    """``summary.json`` and the figures, in memory (file name → content)."""
+    content = summary(table, study)
+    payloads = {"summary.json": json.dumps(_jsonable(content), indent=2).encode()}
+    payloads["histograms.png"] = _png(histograms_figure(table, study.limits))
+    if any(content["sensitivity"].values()):
+        payloads["tornado.png"] = _png(tornado_figure(content["sensitivity"]))
+        payloads["scatter.png"] = _png(scatter_figure(table, content["sensitivity"]))
+    return payloads
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, Sequence) and not isinstance(value, str):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

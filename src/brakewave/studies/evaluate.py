@@ -1,0 +1,97 @@
+"""One variant, lean: assemble, integrate, and reduce the run to the study's metrics.
+
+No :class:`~brakewave.results.Result` is built: a study keeps one row per variant. Peaks of
+the coupling forces come from every accepted step (as in :func:`brakewave.simulate`); the
+maximum deceleration and jerk come from the output samples, so their resolution is the
+study's ``output_step``. The jerk is the largest ``|Δa / Δt|`` of a vehicle between two
+consecutive samples at which it is moving (the step of the deceleration to zero when a vehicle
+comes to rest is left out).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from brakewave.assembly import assemble
+from brakewave.engines import get_engine
+from brakewave.engines.common import STATUS
+from brakewave.metrics import compute_metrics
+from brakewave.physics.motion import evaluate_samples
+from brakewave.scenario import Scenario
+
+__all__ = ["METRICS", "evaluate", "max_jerk"]
+
+#: Metric columns of a study table and their SI units (``None``: a count or an index).
+METRICS: dict[str, str | None] = {
+    "stopping_distance": "m",
+    "stopping_time": "s",
+    "max_compression": "N",
+    "max_compression_coupling": None,
+    "max_tension": "N",
+    "max_tension_coupling": None,
+    "max_deceleration": "m/s^2",
+    "max_jerk": "m/s^3",
+}
+
+
+def max_jerk(time: np.ndarray, acceleration: np.ndarray, stuck: np.ndarray) -> float:
+    """Largest jerk magnitude between consecutive samples of moving vehicles [m/s³].
+
+    Parameters
+    ----------
+    time : ndarray, shape (k,)
+        Sample times [s].
+    acceleration : ndarray, shape (k, n)
+        Acceleration of each vehicle [m/s²].
+    stuck : ndarray of bool, shape (k, n)
+        True where a vehicle is at rest.
+    """
+    if time.shape[0] < 2:
+        return 0.0
+    dt = np.diff(time)[:, None]
+    moving = ~(stuck[1:] | stuck[:-1]) & (dt > 0.0)
+    jerk = np.abs(np.diff(acceleration, axis=0)) / np.where(dt > 0.0, dt, 1.0)
+    return float(np.max(jerk, where=moving, initial=0.0))
+
+
+def evaluate(scenario: Scenario) -> dict[str, Any]:
+    """The metrics of one variant (SI units, couplings numbered from 1).
+
+    A failed integration (step limit, step-size collapse, non-finite state) is not raised: its
+    metrics are NaN and ``status`` names the failure, so one bad variant does not stop a study.
+    """
+    problem = assemble(scenario)
+    raw = get_engine(scenario.solver.engine)(problem)
+    row: dict[str, Any] = {"status": STATUS[raw.status], "steps": raw.accepted_steps}
+    if raw.status >= 2:
+        return row | {name: float("nan") for name in METRICS}
+    stuck = raw.stuck.astype(np.int64)
+    samples = evaluate_samples(raw.t, raw.y, stuck, raw.direction, problem.n, problem.model)
+    acceleration, coupling = samples[0], samples[1]
+    metrics = compute_metrics(problem, raw, acceleration, coupling, scenario.brake_command.time)
+    row |= {
+        "stopping_distance": metrics.stopping_distance,
+        "stopping_time": metrics.stopping_time,
+        "max_deceleration": float(np.max(metrics.max_deceleration)),
+        "max_jerk": max_jerk(raw.t, acceleration, raw.stuck),
+    }
+    return row | _peaks(metrics.max_compression, metrics.max_tension)
+
+
+def _peaks(compression: np.ndarray, tension: np.ndarray) -> dict[str, Any]:
+    """Train peaks of compression and tension [N] and their couplings (NaN for one vehicle)."""
+    if compression.size == 0:
+        nan = float("nan")
+        return dict.fromkeys(
+            ("max_compression", "max_compression_coupling", "max_tension", "max_tension_coupling"),
+            nan,
+        )
+    jc, jt = int(np.argmax(compression)), int(np.argmax(tension))
+    return {
+        "max_compression": float(compression[jc]),
+        "max_compression_coupling": float(jc + 1),
+        "max_tension": float(tension[jt]),
+        "max_tension_coupling": float(jt + 1),
+    }

@@ -1,0 +1,256 @@
+"""Run a study: chunks of variants on a local process pool or a Dask cluster, written as they
+finish, resumed after an interruption.
+
+Output directory::
+
+    DIR/study.json               the study file, its fingerprint, seed, counts, version
+    DIR/chunks/chunk-XXXXX.parquet   one file per finished chunk (written atomically)
+    DIR/results.parquet, .csv    the table, a row per variant, sorted by variant id
+    DIR/summary.json, *.png      statistics and figures (:mod:`brakewave.studies.analysis`)
+
+Chunk c holds variants ``c · chunk_size … (c + 1) · chunk_size − 1``. A chunk file is either
+complete or absent, so on restart the chunks already on disk are kept, untouched, and only the
+missing ones are computed.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import logging
+import os
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from contextlib import contextmanager
+from dataclasses import dataclass
+from multiprocessing import get_context
+from pathlib import Path
+
+import pandas as pd
+
+from brakewave.errors import BrakewaveError
+from brakewave.io.results_files import atomic_write, atomic_write_bytes
+from brakewave.studies.evaluate import evaluate
+from brakewave.studies.spec import Study
+from brakewave.studies.variants import count, variant
+
+__all__ = ["ResumeError", "StudyRun", "chunk_ranges", "compute_chunk", "run_study"]
+
+logger = logging.getLogger(__name__)
+_CHUNK_DIR = "chunks"
+_STUDY = None  # the study of a local worker process (set by its initializer)
+
+#: Called with (variants finished, variants in total) as chunks finish.
+Progress = Callable[[int, int], None]
+
+
+class ResumeError(BrakewaveError, ValueError):
+    """The output directory holds the results of another study."""
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    """What :func:`run_study` did.
+
+    Attributes
+    ----------
+    table : DataFrame
+        A row per variant, sorted by ``variant``.
+    directory : Path
+        The output directory.
+    computed, reused : int
+        Chunks computed in this run and chunks found finished on disk [-].
+    """
+
+    table: pd.DataFrame
+    directory: Path
+    computed: int
+    reused: int
+
+
+def chunk_ranges(study: Study) -> list[tuple[int, int]]:
+    """``(first, stop)`` variant ids of every chunk (stop excluded)."""
+    n, size = count(study), study.chunk_size
+    return [(first, min(first + size, n)) for first in range(0, n, size)]
+
+
+def compute_chunk(study: Study, first: int, stop: int) -> pd.DataFrame:
+    """The table rows of variants ``first … stop − 1`` (one task)."""
+    rows = []
+    for k in range(first, stop):
+        columns, scenario = variant(study, k)
+        rows.append(columns | evaluate(scenario))
+    return pd.DataFrame(rows)
+
+
+def _worker_init(study: Study) -> None:
+    global _STUDY
+    _STUDY = study
+
+
+def _worker_chunk(first: int, stop: int) -> pd.DataFrame:
+    return compute_chunk(_STUDY, first, stop)
+
+
+def _chunk_path(directory: Path, first: int, study: Study) -> Path:
+    return directory / _CHUNK_DIR / f"chunk-{first // study.chunk_size:05d}.parquet"
+
+
+def _package_version() -> str:
+    import brakewave
+
+    return str(getattr(brakewave, "__version__", "unknown"))
+
+
+def _manifest(study: Study) -> dict:
+    return {
+        "study": study.name,
+        "study_file": study.file,
+        "study_text": study.text,
+        "fingerprint": study.fingerprint(),
+        "seed": study.seed,
+        "variants": count(study),
+        "chunk_size": study.chunk_size,
+        "output_step": study.output_step,
+        "brakewave_version": _package_version(),
+    }
+
+
+def prepare_directory(study: Study, directory: Path) -> None:
+    """Create ``directory`` and its manifest, or check that it holds this very study."""
+    manifest_path = directory / "study.json"
+    (directory / _CHUNK_DIR).mkdir(parents=True, exist_ok=True)
+    if manifest_path.exists():
+        found = json.loads(manifest_path.read_text(encoding="utf-8"))
+        if found.get("fingerprint") != study.fingerprint():
+            raise ResumeError(
+                f"{directory} holds the results of another study ({found.get('study_file')}); "
+                "choose another output directory"
+            )
+        return
+    payload = json.dumps(_manifest(study), indent=2).encode()
+    atomic_write_bytes(manifest_path, payload)
+
+
+def missing_chunks(study: Study, directory: Path) -> list[tuple[int, int]]:
+    """The chunks with no finished file in ``directory``; stray temporaries are removed."""
+    for stray in (directory / _CHUNK_DIR).glob(".chunk-*.tmp"):  # left by a killed run
+        stray.unlink(missing_ok=True)
+    return [r for r in chunk_ranges(study) if not _chunk_path(directory, r[0], study).exists()]
+
+
+def _write_chunk(directory: Path, study: Study, first: int, table: pd.DataFrame) -> None:
+    atomic_write(_chunk_path(directory, first, study), lambda f: table.to_parquet(f, index=False))
+
+
+def _local(study: Study, chunks, workers: int) -> Iterator[tuple[int, pd.DataFrame]]:
+    """Chunks computed in this process (one worker) or a process pool, as they finish."""
+    if workers == 1:
+        for first, stop in chunks:
+            yield first, compute_chunk(study, first, stop)
+        return
+    context = get_context("spawn")  # fresh interpreters: no inherited threads or locks
+    with ProcessPoolExecutor(workers, context, _worker_init, (study,)) as pool:
+        futures = {pool.submit(_worker_chunk, first, stop): first for first, stop in chunks}
+        try:
+            for future in as_completed(futures):
+                yield futures[future], future.result()
+        finally:
+            for future in futures:
+                future.cancel()
+
+
+def _dask(study: Study, chunks, address: str) -> Iterator[tuple[int, pd.DataFrame]]:
+    """Chunks computed on the Dask cluster at ``address``, as they finish."""
+    from distributed import Client
+    from distributed import as_completed as dask_completed
+
+    with Client(address) as client:
+        shared = client.scatter(study, broadcast=True)
+        futures = [client.submit(compute_chunk, shared, a, b, pure=False) for a, b in chunks]
+        firsts = {f.key: a for f, (a, _) in zip(futures, chunks, strict=True)}
+        try:
+            for future in dask_completed(futures):
+                yield firsts[future.key], future.result()
+        finally:
+            client.cancel(futures)
+
+
+def run_study(
+    study: Study,
+    directory: str | Path,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
+) -> StudyRun:
+    """Run every variant of ``study`` not yet finished in ``directory``; assemble the table.
+
+    Parameters
+    ----------
+    study : Study
+        From :func:`brakewave.studies.load_study`.
+    directory : str or Path
+        Output directory; a directory of an interrupted run of the same study is resumed.
+    workers : int, optional
+        Local worker processes [-]; default all cores (``os.cpu_count()``). Ignored with
+        ``scheduler``.
+    scheduler : str, optional
+        Address of a Dask distributed scheduler (``"tcp://host:8786"``); brakewave must be
+        installed on its workers.
+    progress : callable, optional
+        Called with (variants finished, variants in total) after every chunk.
+
+    Raises
+    ------
+    ResumeError
+        If ``directory`` holds another study's results.
+    """
+    directory = Path(directory)
+    prepare_directory(study, directory)
+    todo = missing_chunks(study, directory)
+    total = count(study)
+    done = total - sum(stop - first for first, stop in todo)
+    if progress is not None:
+        progress(done, total)
+    sizes = dict(todo)
+    with _source(study, todo, workers, scheduler) as finished:
+        for first, table in finished:
+            _write_chunk(directory, study, first, table)
+            done += sizes[first] - first
+            if progress is not None:
+                progress(done, total)
+    table = assemble_table(directory)
+    return StudyRun(table, directory, len(todo), len(chunk_ranges(study)) - len(todo))
+
+
+@contextmanager
+def _source(study: Study, todo, workers: int | None, scheduler: str | None):
+    if scheduler is not None:
+        generator = _dask(study, todo, scheduler)
+    else:
+        count_ = workers if workers is not None else (os.cpu_count() or 1)
+        generator = _local(study, todo, max(1, min(count_, len(todo) or 1)))
+    try:
+        yield generator
+    finally:
+        generator.close()
+
+
+def assemble_table(directory: str | Path) -> pd.DataFrame:
+    """All chunk files of ``directory`` as one table, sorted by variant id."""
+    paths = sorted((Path(directory) / _CHUNK_DIR).glob("chunk-*.parquet"))
+    tables = [pd.read_parquet(path) for path in paths]
+    table = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame({"variant": []})
+    return table.sort_values("variant", kind="stable").reset_index(drop=True)
+
+
+def write_tables(directory: str | Path, table: pd.DataFrame) -> list[Path]:
+    """Write ``results.parquet`` and ``results.csv`` atomically."""
+    directory = Path(directory)
+    csv = io.StringIO()
+    table.to_csv(csv, index=False)
+    return [
+        atomic_write(directory / "results.parquet", lambda f: table.to_parquet(f, index=False)),
+        atomic_write_bytes(directory / "results.csv", csv.getvalue().encode()),
+    ]

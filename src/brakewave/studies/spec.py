@@ -1,0 +1,519 @@
+"""Study files: a base scenario and its variations, in TOML (format: ``docs/studies.md``).
+
+:func:`load_study` reads and checks a study file into a :class:`Study`. Every value is checked
+where it enters: unknown keys get a "did you mean", and a value that no scenario could take
+(a grid value, a distribution's bound) is rejected before anything runs, with one
+:class:`~brakewave.errors.ScenarioError` naming the study file, the field, the value and the
+valid range.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from brakewave.errors import ScenarioError
+from brakewave.io._validation import Origin, check_keys, validate
+from brakewave.io.library import case_file, parse_toml
+from brakewave.io.scenario_file import parse_scenario
+from brakewave.scenario import Scenario
+from brakewave.studies.evaluate import METRICS
+from brakewave.studies.paths import FieldPath, locations, parse_path, set_values
+from brakewave.studies.variants import DISTRIBUTIONS
+from brakewave.units import UnitParseError, to_si
+
+__all__ = [
+    "DEFAULT_CHUNK_SIZE",
+    "DEFAULT_OUTPUT_STEP",
+    "Composition",
+    "GridAxis",
+    "RandomParameter",
+    "Study",
+    "load_study",
+    "parse_study",
+]
+
+#: Variants per task when the file sets no ``chunk_size`` [-].
+DEFAULT_CHUNK_SIZE = 50
+#: Output sampling interval of every variant when the file sets no ``output_step`` [s]; the
+#: resolution of the maximum deceleration and jerk (peak forces come from every step).
+DEFAULT_OUTPUT_STEP = 0.1
+
+_TOP_KEYS = (
+    "name",
+    "description",
+    "base",
+    "seed",
+    "samples",
+    "chunk_size",
+    "output_step",
+    "grid",
+    "random",
+    "composition",
+    "limits",
+)
+_LIMIT_METRICS = tuple(name for name, unit in METRICS.items() if unit is not None)
+
+
+@dataclass(frozen=True)
+class GridAxis:
+    """One ``[[grid]]`` axis: a field and its values (SI)."""
+
+    path: FieldPath
+    values: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class RandomParameter:
+    """One ``[[random]]`` field: its distribution and parameters (SI)."""
+
+    path: FieldPath
+    distribution: str
+    parameters: Mapping[str, Any]
+    per_item: bool
+
+
+@dataclass(frozen=True)
+class Composition:
+    """A train composition: its name and the base scenario with it, as a plain dict."""
+
+    name: str
+    scenario: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Study:
+    """A validated study (see ``docs/studies.md``).
+
+    Attributes
+    ----------
+    name, description : str
+        From the file.
+    file : str
+        The study file, as shown in messages.
+    text : str
+        The study file's content, recorded with the results.
+    seed : int or None
+        Seed of the random draws (None when the study draws nothing) [-].
+    samples : int
+        Random samples per composition and grid point (1 without ``[[random]]``) [-].
+    chunk_size : int
+        Variants per task [-].
+    output_step : float
+        Output sampling interval of each variant [s].
+    compositions : tuple of Composition
+        The base scenario in each composition (one, the base's own, without
+        ``[[composition]]``).
+    has_compositions : bool
+        True if the file lists compositions (the table then has a ``composition`` column).
+    grid : tuple of GridAxis
+    random : tuple of RandomParameter
+    limits : dict
+        Metric name → limit [SI] of the exceedance probabilities.
+    """
+
+    name: str
+    description: str
+    file: str
+    text: str
+    seed: int | None
+    samples: int
+    chunk_size: int
+    output_step: float
+    compositions: tuple[Composition, ...]
+    has_compositions: bool
+    grid: tuple[GridAxis, ...]
+    random: tuple[RandomParameter, ...]
+    limits: dict[str, float]
+
+    def fingerprint(self) -> str:
+        """SHA-256 of everything that determines the results (to refuse a mismatched resume)."""
+        content = {
+            "text": self.text,
+            "compositions": [(c.name, c.scenario) for c in self.compositions],
+            "chunk_size": self.chunk_size,
+        }
+        encoded = json.dumps(content, sort_keys=True, default=str).encode()
+        return hashlib.sha256(encoded).hexdigest()
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and check the study file ``path``."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError("file not found" if not path.exists() else "not a file", file=str(path))
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"cannot read the file: {exc}", file=str(path)) from None
+    return parse_study(text, file=str(path), directory=path.parent, default_name=path.stem)
+
+
+def parse_study(text: str, *, file: str, directory: Path, default_name: str = "study") -> Study:
+    """Build a :class:`Study` from the TOML ``text`` of a study file.
+
+    ``directory`` is where a relative ``base`` path is looked up (the study file's folder).
+    """
+    document = parse_toml(text, file)
+    top = Origin(file)
+    check_keys(document, _TOP_KEYS, top)
+    base_document, base_label, base_name = _base_document(document, file, directory)
+    compositions = _compositions(document, base_document, base_label, base_name, file)
+    output_step = _quantity(document, "output_step", "s", file, DEFAULT_OUTPUT_STEP)
+    if not 0.0 < output_step <= 10.0:
+        raise _error(
+            "value out of range", file, "output_step", document["output_step"], "> 0 s and ≤ 10 s"
+        )
+    compositions = tuple(
+        Composition(c.name, set_values(c.scenario, [(("solver", "output_step"), output_step)]))
+        for c in compositions
+    )
+    reference = compositions[0].scenario
+    random = _random_parameters(document, reference, file)
+    return Study(
+        name=_string(document, "name", file, default_name),
+        description=_string(document, "description", file, ""),
+        file=file,
+        text=text,
+        seed=_seed(document, file, bool(random)),
+        samples=_samples(document, file, bool(random)),
+        chunk_size=_integer(document, "chunk_size", file, DEFAULT_CHUNK_SIZE, 1, 100_000),
+        output_step=output_step,
+        compositions=compositions,
+        has_compositions="composition" in document,
+        grid=_grid(document, reference, file),
+        random=random,
+        limits=_limits(document, file),
+    )
+
+
+def _error(message: str, file: str, field: str, value: object = None, valid: str | None = None):
+    return ScenarioError(message, file=file, field=field, value=value, valid=valid)
+
+
+def _string(document: Mapping[str, Any], key: str, file: str, default: str) -> str:
+    value = document.get(key, default)  # documented default: see docs/studies.md
+    if not isinstance(value, str):
+        raise _error("expected a string", file, key, value)
+    return value
+
+
+def _integer(table, key: str, file: str, default: int | None, low: int, high: int, prefix=""):
+    field = f"{prefix}{key}"
+    if key not in table:
+        if default is None:
+            raise _error("missing required key", file, field, valid=f"an integer {low} … {high}")
+        return default
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+        raise _error("invalid value", file, field, value, f"an integer {low} … {high}")
+    return value
+
+
+def _quantity(table, key: str, unit: str, file: str, default: float | None, prefix="") -> float:
+    if key not in table and default is not None:
+        return default
+    return _convert(table.get(key), unit, file, f"{prefix}{key}")
+
+
+def _convert(value: object, unit: str, file: str, field: str) -> float:
+    """``value`` (a number or a string with a unit) in the SI unit ``unit``."""
+    if value is None:
+        raise _error("missing required key", file, field, valid=f"a quantity in {unit or '1'}")
+    try:
+        result = to_si(value, unit)
+    except UnitParseError as exc:
+        raise _error(str(exc), file, field, value) from None
+    if not math.isfinite(result):
+        raise _error("expected a finite value", file, field, value)
+    return result
+
+
+def _seed(document, file: str, needed: bool) -> int | None:
+    if not needed and "seed" not in document:
+        return None
+    return _integer(document, "seed", file, None, 0, 2**63 - 1)
+
+
+def _samples(document, file: str, needed: bool) -> int:
+    if not needed:
+        if "samples" in document:
+            raise _error("'samples' needs [[random]] tables", file, "samples", document["samples"])
+        return 1
+    return _integer(document, "samples", file, None, 1, 10_000_000)
+
+
+def _base_document(document, file: str, directory: Path) -> tuple[dict[str, Any], str, str]:
+    """The base scenario's file-level dict, the label errors name and its default name."""
+    if "base" not in document:
+        raise _error(
+            "missing required key",
+            file,
+            "base",
+            valid="a case name, a scenario file or a [base] table",
+        )
+    base = document["base"]
+    if isinstance(base, dict):
+        return base, file, "base"
+    if not isinstance(base, str):
+        raise _error("expected a case name, a path or a table", file, "base", base)
+    if base.endswith(".toml") or "/" in base or "\\" in base:
+        path = directory / base
+        if not path.is_file():
+            raise _error(
+                "scenario file not found", file, "base", base, f"a file relative to {directory}"
+            )
+        return parse_toml(path.read_text(encoding="utf-8"), str(path)), str(path), path.stem
+    try:
+        text, label = case_file(base)
+    except ScenarioError as exc:
+        raise _error(exc.message, file, "base", base, exc.valid) from None
+    return parse_toml(text, label), label, base
+
+
+def _compositions(document, base: dict[str, Any], label: str, name: str, file: str):
+    """The base scenario in each ``[[composition]]`` train (or its own), validated."""
+    prefix = "base." if label == file else ""
+    scenario = _scenario(base, label, name, file, prefix)
+    if "composition" not in document:
+        return [Composition(scenario.name, _plain_dump(scenario))]
+    tables = document["composition"]
+    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
+        raise _error("expected an array of tables [[composition]]", file, "composition", tables)
+    result, names = [], set()
+    for k, table in enumerate(tables, start=1):
+        check_keys(table, ("name", "train"), Origin(file, f"composition[{k}]"))
+        title = table.get("name")
+        if not isinstance(title, str) or not title or title in names:
+            raise _error("expected a unique, non-empty name", file, f"composition[{k}].name", title)
+        names.add(title)
+        variant = _scenario(
+            {**base, "train": table.get("train")}, label, name, file, f"composition[{k}]."
+        )
+        result.append(Composition(title, _plain_dump(variant)))
+    return result
+
+
+def _scenario(document: dict[str, Any], label: str, name: str, file: str, prefix: str) -> Scenario:
+    """Validate a scenario document with the scenario-file loader; errors in the parts the
+    study wrote (``[base]``, a composition's ``train``) name the study file."""
+    try:
+        return parse_scenario(_to_toml(document), file=label, default_name=name)
+    except ScenarioError as exc:
+        written = label == file or (exc.field or "").startswith(("train", "brake_command.position"))
+        if not written or exc.file not in (label, None):
+            raise
+        field = f"{prefix}{exc.field}" if exc.field else prefix.rstrip(".") or None
+        raise ScenarioError(
+            exc.message, file=file, field=field, value=exc.value, valid=exc.valid
+        ) from None
+
+
+def _plain_dump(scenario: Scenario) -> dict[str, Any]:
+    """The scenario as nested dicts and lists (tuples become lists)."""
+    return json.loads(json.dumps(scenario.model_dump(), allow_nan=True))
+
+
+def _to_toml(value: Any) -> str:
+    """A TOML document of ``value`` (a dict), every table written inline."""
+    return "\n".join(f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items()) + "\n"
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, dict):
+        return (
+            "{" + ", ".join(f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
+        )
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    if isinstance(value, int | float):
+        return repr(value)
+    return json.dumps(value)
+
+
+def _tables(document, key: str, file: str) -> list[dict[str, Any]]:
+    tables = document.get(key, [])  # an absent section varies nothing
+    if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
+        raise _error(f"expected an array of tables [[{key}]]", file, key, tables)
+    return tables
+
+
+def _path(table, file: str, prefix: str) -> FieldPath:
+    if "field" not in table:
+        raise _error(
+            "missing required key",
+            file,
+            f"{prefix}field",
+            valid="a field path, e.g. 'initial_speed'",
+        )
+    return parse_path(table["field"], file, f"{prefix}field")
+
+
+def _value(value: object, path: FieldPath, reference: dict, file: str, field: str) -> Any:
+    """``value`` converted to SI and checked by validating the reference scenario with it."""
+    converted = _convert(value, path.unit, file, field) if path.unit is not None else value
+    where = locations(reference, path, file, field)
+    data = set_values(reference, [(loc, converted) for loc in where])
+    try:
+        validate(Scenario, data, Origin(file))
+    except ScenarioError as exc:
+        message = f"{exc.message} (at {exc.field})" if exc.field else exc.message
+        raise _error(message, file, field, value, exc.valid) from None
+    return converted
+
+
+def _grid(document, reference: dict, file: str) -> tuple[GridAxis, ...]:
+    axes = []
+    for k, table in enumerate(_tables(document, "grid", file), start=1):
+        prefix = f"grid[{k}]."
+        check_keys(table, ("field", "values"), Origin(file, f"grid[{k}]"))
+        path = _path(table, file, prefix)
+        values = table.get("values")
+        if not isinstance(values, list) or not values:
+            raise _error("expected a non-empty list", file, f"{prefix}values", values)
+        axes.append(
+            GridAxis(
+                path,
+                tuple(
+                    _value(v, path, reference, file, f"{prefix}values[{j}]")
+                    for j, v in enumerate(values, start=1)
+                ),
+            )
+        )
+    return tuple(axes)
+
+
+def _random_parameters(document, reference: dict, file: str) -> tuple[RandomParameter, ...]:
+    return tuple(
+        _random_parameter(table, reference, file, f"random[{k}].")
+        for k, table in enumerate(_tables(document, "random", file), start=1)
+    )
+
+
+def _random_parameter(table, reference: dict, file: str, prefix: str) -> RandomParameter:
+    name = table.get("distribution")
+    if name not in DISTRIBUTIONS:
+        raise _error(
+            "unknown distribution",
+            file,
+            f"{prefix}distribution",
+            name,
+            "one of " + ", ".join(map(repr, DISTRIBUTIONS)),
+        )
+    law = DISTRIBUTIONS[name]
+    check_keys(
+        table,
+        ("field", "distribution", "per_item", *law.required, *law.optional),
+        Origin(file, prefix[:-1]),
+    )
+    path = _path(table, file, prefix)
+    for key in law.required:
+        if key not in table:
+            raise _error(
+                "missing required key",
+                file,
+                f"{prefix}{key}",
+                valid=f"required by distribution {name!r}",
+            )
+    parameters = _distribution_parameters(table, name, path, reference, file, prefix)
+    return RandomParameter(path, name, parameters, _per_item(table, path, file, prefix))
+
+
+def _per_item(table, path: FieldPath, file: str, prefix: str) -> bool:
+    if "*" not in path.parts:
+        if "per_item" in table:
+            raise _error(
+                "'per_item' needs a path with [*]", file, f"{prefix}per_item", table["per_item"]
+            )
+        return False
+    value = table.get("per_item")
+    if not isinstance(value, bool):
+        raise _error(
+            "expected true (one draw per item) or false (one draw for all)",
+            file,
+            f"{prefix}per_item",
+            value,
+            "true or false",
+        )
+    return value
+
+
+def _distribution_parameters(table, name: str, path: FieldPath, reference, file: str, prefix: str):
+    """The distribution's parameters in SI, checked (bounds against the field's range)."""
+    if name == "choice":
+        return _choice_parameters(table, path, reference, file, prefix)
+    if not path.numeric:
+        raise _error(
+            f"distribution {name!r} needs a numeric field", file, f"{prefix}field", path.text
+        )
+    unit = path.unit if path.unit is not None else ""
+    p: dict[str, Any] = {}
+    for key in ("mean", "std", "median", "low", "high"):
+        if key in table:
+            p[key] = _convert(table[key], unit, file, f"{prefix}{key}")
+    if "sigma" in table:
+        p["sigma"] = _convert(table["sigma"], "", file, f"{prefix}sigma")
+    for key in ("std", "sigma", "median"):
+        if key in p and not p[key] > 0.0:
+            raise _error("value out of range", file, f"{prefix}{key}", table[key], "> 0")
+    if name == "lognormal" and any(p.get(k, 1.0) <= 0.0 for k in ("low", "high")):
+        raise _error("lognormal bounds must be > 0", file, f"{prefix}low", table.get("low"), "> 0")
+    if "low" in p and "high" in p and not p["low"] < p["high"]:
+        raise _error(
+            "'low' must be less than 'high'",
+            file,
+            f"{prefix}high",
+            table["high"],
+            f"> {table['low']}",
+        )
+    for key in ("low", "high"):
+        if key in p:
+            _value(p[key], path, reference, file, f"{prefix}{key}")
+    return p
+
+
+def _choice_parameters(table, path: FieldPath, reference, file: str, prefix: str):
+    values = table["values"]
+    if not isinstance(values, list) or not values:
+        raise _error("expected a non-empty list", file, f"{prefix}values", values)
+    checked = [
+        _value(v, path, reference, file, f"{prefix}values[{j}]")
+        for j, v in enumerate(values, start=1)
+    ]
+    p: dict[str, Any] = {"values": tuple(checked)}
+    if "weights" in table:
+        weights = table["weights"]
+        good = isinstance(weights, list) and len(weights) == len(values)
+        good = good and all(
+            isinstance(w, int | float) and not isinstance(w, bool) and w >= 0 for w in weights
+        )
+        if not good or sum(weights) <= 0:
+            raise _error(
+                "invalid weights",
+                file,
+                f"{prefix}weights",
+                weights,
+                f"{len(values)} numbers ≥ 0, not all 0",
+            )
+        p["weights"] = tuple(float(w) for w in weights)
+    return p
+
+
+def _limits(document, file: str) -> dict[str, float]:
+    table = document.get("limits", {})  # no limits: no exceedance probabilities
+    if not isinstance(table, dict):
+        raise _error("expected a table [limits]", file, "limits", table)
+    check_keys(table, _LIMIT_METRICS, Origin(file, "limits"))
+    return {
+        key: _convert(value, METRICS[key] or "", file, f"limits.{key}")
+        for key, value in table.items()
+    }

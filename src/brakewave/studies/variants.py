@@ -1,0 +1,168 @@
+"""From a :class:`~brakewave.studies.spec.Study` to its variants.
+
+Variants are numbered ``0 … n − 1``: compositions outermost, then the grid (first ``[[grid]]``
+axis slowest), then the random samples. Variant ``k`` is ``(composition c, grid point g,
+sample s)`` with ``k = (c · G + g) · S + s``.
+
+The random draws of sample ``s`` come from ``numpy.random.default_rng([seed, s])``, drawn in
+the order of the ``[[random]]`` tables. They depend on nothing else (not the worker, the chunk,
+the composition or the grid point): every composition and grid point sees the same scatter
+(common random numbers), and the same seed gives the same table on any number of workers.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+from scipy import special
+
+from brakewave.io._validation import Origin, validate
+from brakewave.scenario import Scenario
+from brakewave.studies.paths import Location, locations, set_values
+
+if TYPE_CHECKING:
+    from brakewave.studies.spec import Study
+
+__all__ = [
+    "DISTRIBUTIONS",
+    "Distribution",
+    "count",
+    "variant",
+    "variant_index",
+]
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """A distribution of random draws: its keys in a ``[[random]]`` table and its sampler.
+
+    ``draw(rng, parameters, size)`` returns ``size`` draws; quantities are in SI units.
+    """
+
+    required: tuple[str, ...]
+    optional: tuple[str, ...]
+    draw: Callable[[np.random.Generator, Mapping[str, Any], int], np.ndarray]
+
+
+def _truncated_normal(rng: np.random.Generator, mean: float, std: float, low, high, size):
+    """Normal draws restricted to [low, high] by inverting the CDF (one uniform per draw)."""
+    lo = 0.0 if low is None else special.ndtr((low - mean) / std)
+    hi = 1.0 if high is None else special.ndtr((high - mean) / std)
+    u = lo + (hi - lo) * rng.uniform(size=size)
+    return mean + std * special.ndtri(u)
+
+
+def _normal(rng, p, size):
+    return _truncated_normal(rng, p["mean"], p["std"], p.get("low"), p.get("high"), size)
+
+
+def _lognormal(rng, p, size):
+    """ln X normal with median ``median`` and standard deviation ``sigma``."""
+    log = lambda v: None if v is None else np.log(v)  # noqa: E731
+    mu = np.log(p["median"])
+    return np.exp(
+        _truncated_normal(rng, mu, p["sigma"], log(p.get("low")), log(p.get("high")), size)
+    )
+
+
+def _uniform(rng, p, size):
+    return p["low"] + (p["high"] - p["low"]) * rng.uniform(size=size)
+
+
+def _choice(rng, p, size):
+    values = p["values"]
+    weights = p.get("weights")
+    probabilities = None if weights is None else np.asarray(weights) / np.sum(weights)
+    picks = rng.choice(len(values), size=size, p=probabilities)
+    return np.array([values[i] for i in picks], dtype=object)
+
+
+#: Registry of the distributions of ``[[random]]`` tables, by ``distribution`` name.
+DISTRIBUTIONS: dict[str, Distribution] = {
+    "normal": Distribution(("mean", "std"), ("low", "high"), _normal),
+    "lognormal": Distribution(("median", "sigma"), ("low", "high"), _lognormal),
+    "uniform": Distribution(("low", "high"), (), _uniform),
+    "choice": Distribution(("values",), ("weights",), _choice),
+}
+
+
+def count(study: Study) -> int:
+    """Number of variants of ``study``."""
+    return len(study.compositions) * _grid_size(study) * study.samples
+
+
+def _grid_size(study: Study) -> int:
+    return int(np.prod([len(axis.values) for axis in study.grid], dtype=np.int64))
+
+
+def variant_index(study: Study, k: int) -> tuple[int, tuple[int, ...], int]:
+    """``(composition, grid value indices, sample)`` of variant ``k``."""
+    rest, sample = divmod(k, study.samples)
+    composition, g = divmod(rest, _grid_size(study))
+    indices = []
+    for axis in reversed(study.grid):
+        g, i = divmod(g, len(axis.values))
+        indices.append(i)
+    return composition, tuple(reversed(indices)), sample
+
+
+def _draws(study: Study, sample: int, data: Mapping[str, Any]):
+    """Assignments and table columns of the random draws of ``sample``."""
+    assignments: list[tuple[Location, Any]] = []
+    columns: dict[str, Any] = {}
+    if not study.random:
+        return assignments, columns
+    rng = np.random.default_rng([study.seed, sample])
+    for k, parameter in enumerate(study.random, start=1):
+        where = locations(data, parameter.path, study.file, f"random[{k}].field")
+        size = len(where) if parameter.per_item else 1
+        values = DISTRIBUTIONS[parameter.distribution].draw(rng, parameter.parameters, size)
+        values = [_plain(v) for v in values]
+        if parameter.per_item:
+            assignments += list(zip(where, values, strict=True))
+            columns |= {_column(loc): v for loc, v in zip(where, values, strict=True)}
+        else:
+            assignments += [(loc, values[0]) for loc in where]
+            columns[parameter.path.text] = values[0]
+    return assignments, columns
+
+
+def _plain(value: Any) -> Any:
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def _column(location: Location) -> str:
+    text = ""
+    for part in location:
+        text += f"[{part + 1}]" if isinstance(part, int) else (f".{part}" if text else part)
+    return text
+
+
+def variant(study: Study, k: int) -> tuple[dict[str, Any], Scenario]:
+    """The parameters (table columns) and the validated scenario of variant ``k``.
+
+    Raises
+    ------
+    ScenarioError
+        If a drawn value is outside its field's valid range; the message names the study
+        file and the field.
+    """
+    c, grid_indices, sample = variant_index(study, k)
+    composition = study.compositions[c]
+    data = composition.scenario
+    columns: dict[str, Any] = {"variant": k, "sample": sample}
+    if study.has_compositions:
+        columns["composition"] = composition.name
+    assignments: list[tuple[Location, Any]] = []
+    for j, (axis, i) in enumerate(zip(study.grid, grid_indices, strict=True), start=1):
+        value = axis.values[i]
+        where = locations(data, axis.path, study.file, f"grid[{j}].field")
+        assignments += [(loc, value) for loc in where]
+        columns[axis.path.text] = value
+    drawn, drawn_columns = _draws(study, sample, data)
+    data = set_values(data, assignments + drawn)
+    scenario = validate(Scenario, {**data, "name": f"{study.name}#{k}"}, Origin(study.file))
+    return columns | drawn_columns, scenario

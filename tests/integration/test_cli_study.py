@@ -1,0 +1,71 @@
+"""``brakewave study``: output files, the summary, resume, one-line errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+from typer.testing import CliRunner
+
+from brakewave.cli import app
+
+STUDY = """
+name = "cli-study"
+base = "coaches-10x30t"
+chunk_size = 2
+[[grid]]
+field = "initial_speed"
+values = ["160 km/h", "200 km/h", "250 km/h"]
+[[composition]]
+name = "ten"
+train = [{ vehicle = "coach-26m-disc", count = 10 }]
+[[composition]]
+name = "six"
+train = [{ vehicle = "coach-26m-disc", count = 6 }]
+[limits]
+stopping_distance = "1500 m"
+"""
+
+
+def test_study_writes_table_summary_and_figures(tmp_path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(STUDY)
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    assert "P(stopping_distance > 1500)" in result.output
+    table = pd.read_parquet(out / "results.parquet")
+    assert list(table["variant"]) == list(range(6))
+    assert list(table["composition"]) == ["ten"] * 3 + ["six"] * 3
+    assert table["stopping_distance"].is_monotonic_increasing is False  # two compositions
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["variants"] == 6 and summary["exceedance"]["stopping_distance"]["limit"] == 1500
+    assert {"histograms.png", "tornado.png", "scatter.png", "results.csv"} <= {
+        p.name for p in out.iterdir()
+    }
+    again = CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--workers", "1"])
+    assert again.exit_code == 0 and "0 chunks computed, 3 reused" in again.output
+
+
+def test_bad_study_is_one_line_exit_2(tmp_path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text(STUDY.replace('"160 km/h"', '"160 kg"'))
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 2
+    assert "field 'grid[1].values[1]'" in result.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_other_study_in_directory_is_refused(tmp_path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text(STUDY)
+    out = tmp_path / "out"
+    assert (
+        CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--workers", "1"]).exit_code
+        == 0
+    )
+    path.write_text(STUDY.replace('"250 km/h"', '"240 km/h"'))
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--workers", "1"])
+    assert result.exit_code == 2 and "another study" in result.output
+    assert Path(out / "results.parquet").exists()

@@ -1,0 +1,98 @@
+"""Studies end to end: the same table on 1 or 2 workers and on a Dask cluster; resume after a
+killed run without recomputing finished chunks."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from brakewave.studies import parse_study, run_study
+
+TEXT = """
+name = "small"
+base = "coaches-10x30t"
+seed = 11
+samples = {samples}
+chunk_size = {chunk}
+output_step = "0.2 s"
+[[grid]]
+field = "brake_command.position"
+values = [1, 10]
+[[random]]
+field = "train.vehicles[*].brake.pad_friction"
+distribution = "normal"
+mean = 0.35
+std = 0.03
+low = 0.25
+high = 0.45
+per_item = true
+[[random]]
+field = "train.vehicles[*].load"
+distribution = "uniform"
+low = "0 t"
+high = "10 t"
+per_item = false
+"""
+
+
+def _study(tmp_path: Path, samples: int = 8, chunk: int = 4):
+    path = tmp_path / "small.toml"
+    path.write_text(TEXT.format(samples=samples, chunk=chunk))
+    return path, parse_study(path.read_text(), file=str(path), directory=tmp_path)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> pd.DataFrame:
+    tmp = tmp_path_factory.mktemp("one")
+    _, study = _study(tmp)
+    return run_study(study, tmp / "out", workers=1).table
+
+
+def test_same_table_on_two_workers(tmp_path, reference) -> None:
+    _, study = _study(tmp_path)
+    table = run_study(study, tmp_path / "out", workers=2).table
+    assert len(table) == 16 and (table["status"] == "train stopped").all()
+    pd.testing.assert_frame_equal(table, reference)  # bit for bit
+
+
+def test_dask_local_cluster(tmp_path, reference) -> None:
+    distributed = pytest.importorskip("distributed")
+    _, study = _study(tmp_path)
+    with distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+    ) as cluster:
+        table = run_study(study, tmp_path / "out", scheduler=cluster.scheduler_address).table
+    pd.testing.assert_frame_equal(table, reference)
+
+
+def test_resume_after_kill_recomputes_nothing(tmp_path) -> None:
+    path, study = _study(tmp_path, samples=60, chunk=5)  # 120 variants, 24 chunks
+    out = tmp_path / "out"
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2] / "src")}
+    command = [sys.executable, "-m", "brakewave.cli", "study", str(path), "-o", str(out)]
+    process = subprocess.Popen([*command, "--workers", "1"], env=env, stderr=subprocess.DEVNULL)
+    chunks = out / "chunks"
+    deadline = time.monotonic() + 60
+    while len(list(chunks.glob("chunk-*.parquet"))) < 3 and time.monotonic() < deadline:
+        time.sleep(0.005)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    before = {p.name: p.stat().st_mtime_ns for p in chunks.glob("chunk-*.parquet")}
+    assert 3 <= len(before) < 24, "the run was not interrupted part-way"
+    run = run_study(study, out, workers=1)
+    assert run.reused == len(before) and run.computed == 24 - len(before)
+    after = {p.name: p.stat().st_mtime_ns for p in chunks.glob("chunk-*.parquet")}
+    assert all(after[name] == mtime for name, mtime in before.items())  # untouched
+    fresh = run_study(study, tmp_path / "fresh", workers=1).table
+    pd.testing.assert_frame_equal(run.table, fresh)

@@ -1,0 +1,96 @@
+"""Study files: keys, units and one clear error per mistake."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from brakewave.errors import ScenarioError
+from brakewave.studies import count, parse_study
+
+BASE = """
+base = "coaches-10x30t"
+seed = 1
+samples = 3
+[[grid]]
+field = "initial_speed"
+values = ["200 km/h", "250 km/h"]
+[[random]]
+field = "train.vehicles[*].brake.pad_friction"
+distribution = "normal"
+mean = 0.35
+std = 0.02
+low = 0.3
+high = 0.4
+per_item = true
+[limits]
+max_compression = "500 kN"
+"""
+
+
+def _parse(text: str):
+    return parse_study(text, file="s.toml", directory=Path("."))
+
+
+def test_units_are_converted_and_variants_counted() -> None:
+    study = _parse(BASE)
+    assert study.grid[0].values == pytest.approx((200 / 3.6, 250 / 3.6))
+    assert study.limits == {"max_compression": 500e3}
+    assert count(study) == 2 * 3
+
+
+@pytest.mark.parametrize(
+    ("change", "field", "words"),
+    [
+        (("seed = 1", "sed = 1"), "sed", "did you mean 'seed'"),
+        (('"200 km/h"', '"200 kg"'), "grid[1].values[1]", "wrong dimension"),
+        (('"200 km/h"', '"900 km/h"'), "grid[1].values[1]", "out of range"),
+        (("pad_friction", "pad_fiction"), "random[1].field", "did you mean 'pad_friction'"),
+        (('"normal"', '"gauss"'), "random[1].distribution", "unknown distribution"),
+        (("high = 0.4", "high = 1.4"), "random[1].high", "out of range"),
+        (("per_item = true", ""), "random[1].per_item", "true or false"),
+        (
+            ('max_compression = "500 kN"', 'max_pressure = "5 bar"'),
+            "limits.max_pressure",
+            "unknown key",
+        ),
+        (("coaches-10x30t", "coaches-10x31t"), "base", "unknown case"),
+    ],
+)
+def test_mistakes_name_file_field_and_range(change, field, words) -> None:
+    with pytest.raises(ScenarioError) as info:
+        _parse(BASE.replace(*change))
+    assert info.value.file == "s.toml"
+    assert info.value.field == field
+    assert words in str(info.value)
+
+
+def test_composition_errors_name_the_composition() -> None:
+    text = (
+        BASE + '[[composition]]\nname = "a"\ntrain = [{ vehicle = "coach-26m-disk", count = 2 }]\n'
+    )
+    with pytest.raises(ScenarioError) as info:
+        _parse(text)
+    assert info.value.file == "s.toml"
+    assert info.value.field == "composition[1].train[1].vehicle"
+
+
+def test_inline_base_and_compositions() -> None:
+    text = """
+[base]
+initial_speed = "100 km/h"
+[[base.train]]
+vehicle = "coach-26m-disc"
+count = 3
+[[composition]]
+name = "three"
+train = [{ vehicle = "coach-26m-disc", count = 3 }]
+[[composition]]
+name = "five heavy"
+train = [{ vehicle = "coach-26m-disc", count = 5, mass = "50 t" }]
+"""
+    study = _parse(text)
+    assert [c.name for c in study.compositions] == ["three", "five heavy"]
+    assert len(study.compositions[1].scenario["train"]["vehicles"]) == 5
+    assert study.seed is None and count(study) == 2

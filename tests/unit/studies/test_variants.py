@@ -1,0 +1,81 @@
+"""Variants: numbering, paths and reproducible draws."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from brakewave.studies import count, parse_study, variant
+from brakewave.studies.evaluate import max_jerk
+from brakewave.studies.variants import DISTRIBUTIONS
+
+TEXT = """
+base = "coaches-10x30t"
+seed = 7
+samples = 4
+[[grid]]
+field = "train.vehicles[2].mass"
+values = ["30 t", "40 t"]
+[[random]]
+field = "train.vehicles[*].distributor.filling_time"
+distribution = "uniform"
+low = "3 s"
+high = "5 s"
+per_item = false
+[[composition]]
+name = "ten"
+train = [{ vehicle = "coach-26m-disc", count = 10 }]
+[[composition]]
+name = "five"
+train = [{ vehicle = "coach-26m-disc", count = 5 }]
+"""
+
+
+@pytest.fixture(scope="module")
+def study():
+    return parse_study(TEXT, file="s.toml", directory=Path("."))
+
+
+def test_numbering_and_values(study) -> None:
+    assert count(study) == 2 * 2 * 4
+    columns, scenario = variant(study, (1 * 2 + 0) * 4 + 1)  # composition 1, grid 0, sample 1
+    assert columns["composition"] == "five"
+    assert scenario.train.vehicles[1].mass == pytest.approx(30e3)
+    columns, scenario = variant(study, 5)
+    assert columns["composition"] == "ten" and columns["sample"] == 1
+    assert scenario.train.vehicles[1].mass == pytest.approx(40e3)
+    times = {v.distributor.filling_time for v in scenario.train.vehicles}
+    assert len(times) == 1 and 3.0 <= times.pop() <= 5.0
+
+
+def test_common_random_numbers_across_compositions(study) -> None:
+    # sample s draws the same values whatever the composition and grid point
+    a, _ = variant(study, 3)
+    b, _ = variant(study, 2 * 4 + 3)
+    key = "train.vehicles[*].distributor.filling_time"
+    assert a[key] == b[key]
+    assert variant(study, 3)[0] == a  # and again, bit for bit
+
+
+@pytest.mark.parametrize("name", sorted(DISTRIBUTIONS))
+def test_distributions_respect_bounds(name) -> None:
+    parameters = {
+        "normal": {"mean": 1.0, "std": 1.0, "low": 0.5, "high": 1.2},
+        "lognormal": {"median": 1.0, "sigma": 0.5, "high": 1.5},
+        "uniform": {"low": 2.0, "high": 3.0},
+        "choice": {"values": (1.0, 2.0), "weights": (0.0, 1.0)},
+    }[name]
+    draws = DISTRIBUTIONS[name].draw(np.random.default_rng(0), parameters, 2000).astype(float)
+    low, high = {"normal": (0.5, 1.2), "lognormal": (0.0, 1.5), "uniform": (2.0, 3.0)}.get(
+        name, (2.0, 2.0)
+    )
+    assert draws.min() >= low and draws.max() <= high
+
+
+def test_max_jerk_ignores_vehicles_at_rest() -> None:
+    t = np.array([0.0, 0.1, 0.2])
+    a = np.array([[0.0], [-1.0], [0.0]])
+    stuck = np.array([[False], [False], [True]])
+    assert max_jerk(t, a, stuck) == pytest.approx(10.0)  # |-1 - 0| / 0.1 s; the stop is skipped
