@@ -1,0 +1,129 @@
+"""``brakewave stopping-distance SCENARIO [--json] [--engine fast|scipy]``.
+
+Prints the EN 14531-1 mean-value quantities of the scenario's train (equivalent response
+time, equivalent deceleration, stopping distance, braked-weight percentage, required
+adhesion) beside the dynamic simulation's stopping distance, and the difference broken down
+by cause (:mod:`brakewave.standards.bridge`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any
+
+import typer
+
+__all__ = ["register"]
+
+_KMH = 3.6
+
+
+def _finite(value: Any) -> Any:
+    """``value`` with every non-finite float replaced by None (strict JSON), recursively."""
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _fmt(value: float | None, spec: str) -> str:
+    if value is None or not math.isfinite(value):
+        return "n/a"
+    return format(value, spec)
+
+
+def _headline(comparison: Any) -> Any:
+    """The standard's quantities beside the dynamic stopping distance (a rich Table)."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    std, lam = comparison.standard, comparison.braked_weight
+    table = Table(title=f"brakewave stopping-distance: {escape(comparison.scenario)}")
+    for name, justify in (("quantity", "left"), ("value", "right"), ("unit", "left")):
+        table.add_column(name, justify=justify)
+    lam_unit = "%" if lam.value is None else f"% ({lam.curve} curve, from "
+    if lam.value is not None:
+        lam_unit += f"{lam.reference_speed * _KMH:g} km/h)"
+    rows = [
+        ("initial speed", _fmt(std.initial_speed * _KMH, ".1f"), "km/h"),
+        ("equivalent response time", _fmt(std.equivalent_response_time, ".3f"), "s"),
+        ("equivalent deceleration", _fmt(std.equivalent_deceleration, ".4f"), "m/s²"),
+        ("stopping distance (EN 14531-1)", _fmt(std.stopping_distance, ",.1f"), "m"),
+        ("braked-weight percentage", _fmt(lam.value, ".1f"), lam_unit),
+        ("required adhesion", _fmt(std.required_adhesion, ".4f"), "-"),
+        (
+            "stopping distance (dynamic)",
+            _fmt(comparison.dynamic_stopping_distance, ",.1f"),
+            f"m (engine {comparison.engine})",
+        ),
+        (
+            "difference dynamic − standard",
+            _fmt(comparison.difference, "+,.2f"),
+            f"m ({_fmt(100 * comparison.relative_difference, '+.3f')} %)",
+        ),
+    ]
+    for row in rows:
+        table.add_row(*(escape(cell) for cell in row))
+    table.caption = "standard: every distributor commanded at once; mean resistance F_Ra"
+    return table
+
+
+def _causes_table(comparison: Any) -> Any:
+    """The difference broken down by cause (a rich Table)."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    table = Table(title="Causes of the difference")
+    table.add_column("cause")
+    table.add_column(escape("Δs [m]"), justify="right")
+    table.add_column("explanation")
+    for cause in comparison.causes:
+        table.add_row(escape(cause.name), f"{cause.delta:+.2f}", escape(cause.explanation))
+    return table
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``stopping-distance`` to ``app``."""
+
+    @app.command("stopping-distance")
+    def stopping_distance(
+        scenario: Annotated[str, typer.Argument(help="Packaged case name or scenario file.")],
+        json: Annotated[
+            bool, typer.Option("--json", help="Print the results as JSON on stdout.")
+        ] = False,
+        engine: Annotated[
+            str | None,
+            typer.Option("--engine", help="Integration engine fast|scipy (default: scenario's)."),
+        ] = None,
+    ) -> None:
+        """EN 14531 stopping distance and braked-weight percentage beside the simulation."""
+        import json as _json
+
+        from brakewave.cli import UserError, _load, _simulate, stdout
+        from brakewave.standards.bridge import compare
+
+        if engine is not None and engine not in ("fast", "scipy"):
+            raise UserError(f"--engine: {engine!r} is not one of 'fast', 'scipy'")
+        loaded = _load(scenario)
+        result = _simulate(loaded, _engine(engine), None)
+        try:
+            comparison = compare(loaded, result=result)
+        except ValueError as error:
+            raise UserError(f"{scenario}: {error}") from error
+        if json:
+            typer.echo(_json.dumps(_finite(comparison.to_dict()), indent=2))
+            return
+        stdout.print(_headline(comparison))
+        stdout.print(_causes_table(comparison))
+        if comparison.braked_weight.reason:
+            stdout.print(f"note: {comparison.braked_weight.reason}", markup=False)
+
+
+def _engine(name: str | None) -> Any:
+    """The CLI's Engine enum member for ``name`` (None stays None)."""
+    from brakewave.cli import Engine
+
+    return None if name is None else Engine(name)

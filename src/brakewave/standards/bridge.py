@@ -1,0 +1,421 @@
+"""The bridge: one scenario feeds both the EN 14531 calculation and the dynamic simulation.
+
+Pipeline: scenario → :func:`standard_inputs` (one brake unit per vehicle, the train's Davis
+resistance, the gradient) → :func:`standard_calculation` (EN 14531-1 mean value) and
+:func:`train_braked_weight` (EN 16834 λ) → :func:`compare` (beside the dynamic run, with the
+difference broken down by cause).
+
+Per vehicle (no new physics; everything comes from :mod:`brakewave.physics`):
+
+- ``F_B,i``: seed eq. (2) at the distributor's maximum pressure
+  (:func:`brakewave.physics.brakes.disc_brake_force`);
+- the brake force's rise: it starts when the cylinder force exceeds F_R + R_reg
+  (:func:`brakewave.physics.brakes.brake_onset_times`) and follows the filling diagram to its
+  end. ``t_a`` is that onset after the command, and ``t_ae`` is chosen so that
+  ``t_a + t_ae/2 = ∫(1 − F(t)/F_B) dt``, the response time that is exact in speed; for the
+  linear diagram it is the onset-to-end time of the (linear) force rise.
+- The standard's command reaches every distributor at once (at the command, plus ``ep_delay``
+  for an EP brake); the dynamic run's pneumatic wave is one of the causes of the difference.
+- Resistance: each vehicle's law as Davis coefficients
+  (:func:`brakewave.physics.resistance.resistance_coefficients`, ``c·(v + Δv)²`` expanded),
+  summed; off when the scenario's ``running_resistance`` is off.
+- Gradient: the track's constant gradient, or the distance-weighted mean of the profile over
+  the stopping distance.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from brakewave.assembly import assemble, wave_arrival_times
+from brakewave.components import Vehicle
+from brakewave.physics import motion as pm
+from brakewave.physics.brakes import (
+    brake_gain,
+    brake_onset_times,
+    cylinder_area,
+    element_gain,
+    friction_brake_force,
+    friction_law,
+    max_pressure,
+)
+from brakewave.physics.resistance import resistance_coefficients
+from brakewave.scenario import Scenario
+from brakewave.standards.braked_weight import (
+    LAMBDA_CURVES,
+    BrakedWeight,
+    braked_weight_percentage,
+)
+from brakewave.standards.en14531 import BrakeUnit, MeanValueResult, mean_value_stopping
+from brakewave.standards.timestep import (
+    ConstantFriction,
+    FrictionBrake,
+    Karwatzki,
+    TimeStepUnit,
+    time_step_stopping,
+)
+
+__all__ = [
+    "Cause",
+    "StandardInputs",
+    "StoppingComparison",
+    "compare",
+    "standard_calculation",
+    "standard_inputs",
+    "train_braked_weight",
+]
+
+_KMH = 1.0 / 3.6
+
+
+@dataclass(frozen=True)
+class StandardInputs:
+    """What the standard calculation takes from a scenario (SI units)."""
+
+    units: tuple[BrakeUnit, ...]
+    time_step_units: tuple[TimeStepUnit, ...]
+    resistance: tuple[float, float, float]
+    gradient: float
+    initial_speed: float
+    simultaneous: bool
+
+
+def _net_piston_force(vehicle: Vehicle) -> float:
+    """π d²/4 · p_max − F_R − R_reg [N] at the (load-controlled) maximum pressure, ≥ 0."""
+    brake = vehicle.brake
+    p_max = max_pressure(vehicle.distributor, vehicle.mass_total)
+    opposing = brake.return_spring_force + brake.slack_adjuster_force
+    return max(0.0, cylinder_area(brake) * p_max - opposing)
+
+
+def _rail_force(vehicle: Vehicle, speed: float) -> float:
+    """Retarding force at the rail [N] at full application and ``speed`` [m/s], by the
+    simulator's own force law (:func:`brakewave.physics.brakes.friction_brake_force`)."""
+    brake = vehicle.brake
+    law, *k = friction_law(brake)
+    p_max = max_pressure(vehicle.distributor, vehicle.mass_total)
+    opposing = brake.return_spring_force + brake.slack_adjuster_force
+    return float(
+        friction_brake_force(
+            p_max, speed, cylinder_area(brake), opposing, brake_gain(brake),
+            element_gain(brake), law, tuple(k),
+        )
+    )  # fmt: skip
+
+
+def _has_blocks(scenario: Scenario) -> bool:
+    """Whether any vehicle brakes with blocks (speed-dependent friction)."""
+    return any(v.brake is not None and v.brake.kind == "block" for v in scenario.train.vehicles)
+
+
+def _brake_force(vehicle: Vehicle, initial_speed: float) -> float:
+    """F_B [N] of the mean-value method at full application: seed eq. (2) for a disc brake
+    (constant μ); for speed-dependent block friction the distance-weighted mean over a stop
+    from ``initial_speed`` at constant deceleration, ∫ F(v) v dv / ∫ v dv (the mean μ_m of
+    EN 14531-1 taken from the simulator's friction law)."""
+    if vehicle.brake is None:
+        return 0.0
+    if vehicle.brake.kind == "disc":
+        return _rail_force(vehicle, 0.0)
+    speeds = np.linspace(0.0, initial_speed, 401)
+    forces = np.array([_rail_force(vehicle, v) for v in speeds])
+    return float(np.trapezoid(forces * speeds, speeds) / np.trapezoid(speeds, speeds))
+
+
+def _force_fraction_times(problem, i: int) -> tuple[float, float]:
+    """(onset, ∫(1 − F/F_B) dt from the distributor's start) [s] of vehicle ``i``; the
+    force is linear in time between the diagram's breakpoints and the onset."""
+    row = problem.veh[i]
+    n = problem.fill_n[i]
+    times, fractions = problem.fill_t[i, :n], problem.fill_f[i, :n]
+    threshold = row[pm.V_OPPOSING] / (row[pm.V_AREA] * row[pm.V_PMAX])
+    onset = brake_onset_times(
+        problem.veh[i : i + 1],
+        problem.fill_t[i : i + 1],
+        problem.fill_f[i : i + 1],
+        problem.fill_n[i : i + 1],
+    )[0]
+    local_onset = onset - row[pm.V_START]
+    grid = np.union1d(times, [local_onset])
+    phi = np.interp(grid, times, fractions)
+    force = np.clip((phi - threshold) / (1.0 - threshold), 0.0, 1.0)
+    deficit = float(np.sum(0.5 * ((1 - force[1:]) + (1 - force[:-1])) * np.diff(grid)))
+    return float(local_onset), deficit
+
+
+def _vehicle_units(scenario: Scenario, simultaneous: bool):
+    """One (BrakeUnit, TimeStepUnit) per vehicle."""
+    problem = assemble(scenario)
+    command = scenario.brake_command
+    arrivals = wave_arrival_times(scenario)
+    if simultaneous:
+        ep = command.ep_delay if command.transmission == "ep" else 0.0
+        arrivals = np.full(len(arrivals), command.time + ep)
+    pairs = []
+    for i, vehicle in enumerate(scenario.train.vehicles):
+        force = _brake_force(vehicle, scenario.initial_speed)
+        name = f"{i + 1}:{vehicle.name}"
+        mass, rot = vehicle.mass_total, vehicle.mass_total * vehicle.rotating_mass_fraction
+        t_a = t_ae = 0.0
+        if force > 0.0:
+            start = arrivals[i] - command.time + vehicle.distributor.sensitivity_delay
+            local_onset, deficit = _force_fraction_times(problem, i)
+            t_a = float(start + local_onset)
+            t_ae = float(2.0 * (deficit - local_onset))
+        unit = BrakeUnit(force, t_a, t_ae, mass, rot, vehicle.axles, name)
+        pairs.append((unit, _time_step_unit(vehicle, unit)))
+    return pairs
+
+
+def _time_step_unit(vehicle: Vehicle, unit: BrakeUnit) -> TimeStepUnit:
+    """The vehicle's disc brake (constant μ) as a time-step unit with the same F_B."""
+    brake = vehicle.brake
+    if brake is None or unit.brake_force == 0.0:
+        friction = FrictionBrake(0.0, 1, ConstantFriction(0.0))
+    elif brake.kind == "block":  # the block force and the Karwatzki law of the simulator
+        law = brake.friction_law
+        block_force = _net_piston_force(vehicle) * element_gain(brake)
+        karwatzki = Karwatzki(law.k1, law.k2, law.k3, law.k4, law.k5, brake.material)
+        friction = FrictionBrake(block_force, brake.block_count, karwatzki, 1.0)
+    else:
+        ratio = 2.0 * brake.mean_friction_radius / brake.wheel_diameter
+        count = brake.cylinder_count
+        pad = unit.brake_force / (count * brake.pad_friction * ratio)
+        friction = FrictionBrake(pad, count, ConstantFriction(brake.pad_friction), ratio)
+    return TimeStepUnit(
+        friction,
+        unit.delay_time,
+        unit.build_up_time,
+        unit.static_mass,
+        unit.rotating_mass,
+        unit.name,
+    )
+
+
+def _train_resistance(scenario: Scenario) -> tuple[float, float, float]:
+    """Σ Davis coefficients (A [N], B [N·s/m], C [N·s²/m²]) of the train, from
+    ``a + b·v + c·(v + Δv)² = (a + cΔv²) + (b + 2cΔv)·v + c·v²``."""
+    if not scenario.running_resistance:
+        return 0.0, 0.0, 0.0
+    total = np.zeros(3)
+    for vehicle in scenario.train.vehicles:
+        a, b, c, dv = resistance_coefficients(vehicle.resistance, vehicle.mass_total)
+        total += (a + c * dv * dv, b + 2.0 * c * dv, c)
+    return float(total[0]), float(total[1]), float(total[2])
+
+
+def _mean_gradient(scenario: Scenario, distance: float) -> float:
+    """The track's gradient [-], or the profile's mean over [0, ``distance``] [m]."""
+    profile = scenario.track.profile
+    if profile is None:
+        return scenario.track.gradient
+    x = np.asarray(profile.position, float)
+    g = np.asarray(profile.gradient, float)
+    # section k spans [x_k, x_(k+1)); the first one extends backwards (as in the kernel)
+    edges = np.clip(np.concatenate(([-np.inf], x[1:], [np.inf])), 0.0, distance)
+    return float(np.sum(np.diff(edges) * g) / distance)
+
+
+def standard_inputs(
+    scenario: Scenario, simultaneous: bool = True, initial_speed: float | None = None
+) -> StandardInputs:
+    """The standard's inputs from ``scenario``; ``simultaneous`` (the standard's assumption)
+    commands every distributor at once, else each at its brake-pipe wave arrival;
+    ``initial_speed`` [m/s] replaces the scenario's (for λ at a reference speed)."""
+    pairs = _vehicle_units(scenario, simultaneous)
+    units = tuple(p[0] for p in pairs)
+    v0 = scenario.initial_speed if initial_speed is None else initial_speed
+    resistance = _train_resistance(scenario)
+    gradient = scenario.track.gradient
+    if scenario.track.profile is not None:  # fixed point: mean over the stopping distance
+        gradient = _mean_gradient(scenario, 1.0e-3)
+        for _ in range(4):
+            s = mean_value_stopping(units, v0, resistance=resistance, gradient=gradient)
+            gradient = _mean_gradient(scenario, s.stopping_distance)
+    return StandardInputs(units, tuple(p[1] for p in pairs), resistance, gradient, v0, simultaneous)
+
+
+def standard_calculation(inputs: StandardInputs) -> MeanValueResult:
+    """EN 14531-1 mean-value result for ``inputs``."""
+    return mean_value_stopping(
+        inputs.units,
+        inputs.initial_speed,
+        resistance=inputs.resistance,
+        gradient=inputs.gradient,
+    )
+
+
+def train_braked_weight(scenario: Scenario, standard: MeanValueResult) -> BrakedWeight:
+    """λ of the train [%] by the EN 16834 curves ("single-vehicle" for one vehicle, else
+    "train") from the standard's stopping distance.
+
+    λ is defined only from the curves' reference speeds. When v0 is a reference speed, λ
+    comes from ``standard``. Otherwise λ comes from a second standard calculation from the
+    highest reference speed below v0 (``reference_speed`` says which, ``reason`` says so);
+    below the lowest reference speed (100 km/h) it is None with the reason.
+    """
+    curve = "single-vehicle" if scenario.train.n_vehicles == 1 else "train"
+    v0 = standard.initial_speed
+    direct = braked_weight_percentage(standard.stopping_distance, v0, curve)
+    if direct.value is not None:
+        return direct
+    below = [v * _KMH for v in LAMBDA_CURVES[curve] if v * _KMH <= v0]
+    if not below:
+        return direct
+    v_ref = max(below)
+    at_ref = standard_calculation(standard_inputs(scenario, initial_speed=v_ref))
+    lam = braked_weight_percentage(at_ref.stopping_distance, v_ref, curve)
+    reason = (
+        f"v0 = {v0 / _KMH:g} km/h is not an EN 16834 reference speed; λ is evaluated from a "
+        f"standard stop from {v_ref / _KMH:g} km/h (the highest reference speed below v0), "
+        f"s = {at_ref.stopping_distance:.1f} m"
+    )
+    return BrakedWeight(lam.value, v_ref, at_ref.stopping_distance, curve, reason)
+
+
+@dataclass(frozen=True)
+class Cause:
+    """One contribution to ``dynamic − standard`` stopping distance: ``delta`` [m]."""
+
+    name: str
+    delta: float
+    explanation: str
+
+
+@dataclass(frozen=True)
+class StoppingComparison:
+    """The standard calculation beside the dynamic simulation of one scenario (SI units)."""
+
+    scenario: str
+    engine: str
+    standard: MeanValueResult
+    braked_weight: BrakedWeight
+    dynamic_stopping_distance: float
+    causes: tuple[Cause, ...]
+    units: tuple[BrakeUnit, ...]
+
+    @property
+    def difference(self) -> float:
+        """Dynamic minus standard stopping distance [m]."""
+        return self.dynamic_stopping_distance - self.standard.stopping_distance
+
+    @property
+    def relative_difference(self) -> float:
+        """``difference`` / standard stopping distance [-]."""
+        return self.difference / self.standard.stopping_distance
+
+    def to_dict(self) -> dict:
+        """Headline quantities, the causes, the per-vehicle inputs and the full standard
+        result, as plain Python values (for JSON)."""
+        std = self.standard
+        return {
+            "scenario": self.scenario,
+            "initial_speed": std.initial_speed,
+            "equivalent_response_time": std.equivalent_response_time,
+            "equivalent_deceleration": std.equivalent_deceleration,
+            "stopping_distance": std.stopping_distance,
+            "braked_weight_percentage": self.braked_weight.value,
+            "required_adhesion": std.required_adhesion,
+            "dynamic_stopping_distance": self.dynamic_stopping_distance,
+            "difference": self.difference,
+            "relative_difference": self.relative_difference,
+            "engine": self.engine,
+            "braked_weight": self.braked_weight.to_dict(),
+            "causes": [asdict(c) for c in self.causes],
+            "units": [
+                asdict(u) | {"equivalent_response_time": u.equivalent_response_time}
+                for u in self.units
+            ],
+            "standard": std.to_dict(),
+        }
+
+
+def _wave_cause(scenario: Scenario, simultaneous: float, wave: float) -> Cause:
+    """The brake-pipe wave: ``wave`` − ``simultaneous`` mean-value stopping distances [m]."""
+    name = "brake-pipe wave propagation"
+    if scenario.brake_command.transmission == "ep":
+        text = "EP command: every distributor starts together, as the standard assumes"
+        return Cause(name, wave - simultaneous, text)
+    arrivals = wave_arrival_times(scenario) - scenario.brake_command.time
+    text = (
+        f"the pneumatic wave reaches the distributors {arrivals.min():.2f}–{arrivals.max():.2f} s "
+        f"after the command; the standard commands them all at once (EP-like)"
+    )
+    return Cause(name, wave - simultaneous, text)
+
+
+def _causes(
+    scenario: Scenario, inputs: StandardInputs, standard: MeanValueResult, dynamic: float
+) -> tuple[Cause, ...]:
+    """Break ``dynamic − standard`` into causes; the deltas add up to the difference."""
+    waved = standard_inputs(scenario, simultaneous=False)
+    s_wave = standard_calculation(waved).stopping_distance
+    v0, grad = inputs.initial_speed, waved.gradient
+    ts_units = waved.time_step_units
+    ramp = time_step_stopping(ts_units, v0, gradient=grad, external_force=standard.mean_resistance)
+    full = time_step_stopping(ts_units, v0, resistance=waved.resistance, gradient=grad)
+    gradient_text = (
+        "the standard uses the profile's mean gradient over its stopping distance, the "
+        "simulation the gradient under each vehicle (included in the residual below)"
+        if scenario.track.profile is not None
+        else f"the same constant gradient {grad * 1e3:g} ‰ in both"
+    )
+    return (
+        _wave_cause(scenario, standard.stopping_distance, s_wave),
+        Cause(
+            "force build-up" + (" and block friction" if _has_blocks(scenario) else ""),
+            ramp.stopping_distance - s_wave,
+            "the mean-value method replaces each brake's force rise by a step at its "
+            "t_e = t_a + t_ae/2 (exact in speed; about −a·t_ae²/24 in distance)"
+            + (
+                " and the speed-dependent block friction by its mean over the stop"
+                if _has_blocks(scenario)
+                else ""
+            )
+            + "; measured with the EN 14531-2 time-step method (Δt = 0.01 s)",
+        ),
+        Cause(
+            "running resistance",
+            full.stopping_distance - ramp.stopping_distance,
+            "resistance R(v) at the current speed instead of its mean F_Ra over the stop"
+            if scenario.running_resistance
+            else "off in the scenario, so in neither",
+        ),
+        Cause("rotating mass", 0.0, "the same m_rot = ξ·m per vehicle in both"),
+        Cause("gradient", 0.0, gradient_text),
+        Cause(
+            "coupling dynamics and numerics",
+            dynamic - full.stopping_distance,
+            "the simulation's vehicles are coupled through slack, buffers and draw gear and "
+            "it reports the front vehicle's distance; plus its integration tolerance",
+        ),
+    )
+
+
+def compare(
+    scenario: Scenario,
+    engine: str | None = None,
+    tolerance: float | None = None,
+    result=None,
+) -> StoppingComparison:
+    """The standard calculation of ``scenario`` beside its dynamic simulation (run with
+    ``engine`` and ``tolerance``, or the given ``result``), with the difference's causes."""
+    from brakewave.simulation import simulate
+
+    inputs = standard_inputs(scenario)
+    standard = standard_calculation(inputs)
+    braked = train_braked_weight(scenario, standard)
+    if result is None:
+        result = simulate(scenario, engine=engine, tolerance=tolerance)
+    dynamic = float(result.metrics.stopping_distance)
+    return StoppingComparison(
+        scenario=scenario.name,
+        engine=result.engine,
+        standard=standard,
+        braked_weight=braked,
+        dynamic_stopping_distance=dynamic,
+        causes=_causes(scenario, inputs, standard, dynamic),
+        units=inputs.units,
+    )

@@ -1,0 +1,64 @@
+"""``brakewave stopping-distance``: table and JSON output, one-line errors with exit code 2."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+import brakewave
+from brakewave.cli import app
+
+
+@pytest.fixture
+def runner(tmp_path, monkeypatch) -> CliRunner:
+    monkeypatch.chdir(tmp_path)
+    return CliRunner()
+
+
+def test_json(runner: CliRunner) -> None:
+    result = runner.invoke(app, ["stopping-distance", "coaches-10x30t-ep", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    for key in (
+        "equivalent_response_time",
+        "equivalent_deceleration",
+        "stopping_distance",
+        "braked_weight_percentage",
+        "required_adhesion",
+        "dynamic_stopping_distance",
+        "difference",
+    ):
+        assert isinstance(data[key], float), key
+    assert abs(data["relative_difference"]) < 0.005
+    assert data["causes"][0]["name"] == "brake-pipe wave propagation"
+    assert list(Path.cwd().iterdir()) == []  # writes nothing
+
+
+def test_table(runner: CliRunner) -> None:
+    result = runner.invoke(app, ["stopping-distance", "coaches-10x30t", "--engine", "fast"])
+    assert result.exit_code == 0, result.output
+    for text in (
+        "equivalent response time",
+        "braked-weight percentage",
+        "Causes of the",
+        "brake-pipe wave",
+        "note: v0 = 250 km/h",
+    ):
+        assert text in result.stdout
+
+
+def test_bad_scenario_exits_2_with_one_line(runner: CliRunner, tmp_path: Path) -> None:
+    source = Path(brakewave.__file__).parent / "library" / "cases" / "coaches-10x30t.toml"
+    bad = tmp_path / "bad.toml"
+    bad.write_text(source.read_text().replace('mass = "30 t"', 'mass = "-30 t"'))
+    for args in (
+        ["stopping-distance", str(bad)],
+        ["stopping-distance", "coaches-10x30t", "--engine", "rk4"],
+    ):
+        result = runner.invoke(app, args)
+        assert result.exit_code == 2
+        lines = result.stderr.strip().splitlines()
+        assert len(lines) == 1 and lines[0].startswith("error: "), result.stderr

@@ -1,0 +1,99 @@
+"""Scenario → standard inputs (brakewave.standards.bridge): per-vehicle force and response
+times from the distributor and brake, resistance as Davis coefficients, the gradient."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from numpy.testing import assert_allclose
+
+from brakewave.components import Davis, Distributor, GradientProfile, Specific, Track
+from brakewave.physics.brakes import brake_gain, cylinder_area
+from brakewave.physics.resistance import GRAVITY
+from brakewave.scenario import BrakeCommand
+from brakewave.standards.bridge import standard_calculation, standard_inputs, train_braked_weight
+
+
+def test_coach_unit_from_eq2_and_the_linear_diagram(make_scenario, coach) -> None:
+    unit = standard_inputs(make_scenario(1)).units[0]
+    brake, dist = coach.brake, coach.distributor
+    area = cylinder_area(brake)
+    opposing = brake.return_spring_force + brake.slack_adjuster_force
+    # seed eq. (2) at p_max
+    expected = (area * dist.max_pressure - opposing) * brake_gain(brake) * brake.pad_friction
+    assert_allclose(unit.brake_force, expected, rtol=1e-14)
+    # linear diagram: the force starts when φ = (F_R + R_reg)/(A·p_max), in the second phase
+    # (φ > first_phase_fraction), and rises linearly to its maximum at the filling time
+    phi = opposing / (area * dist.max_pressure)
+    assert phi > dist.first_phase_fraction
+    local = dist.first_phase_time + (phi - dist.first_phase_fraction) / (
+        1 - dist.first_phase_fraction
+    ) * (dist.filling_time - dist.first_phase_time)
+    assert_allclose(unit.delay_time, dist.sensitivity_delay + local, rtol=1e-12)
+    assert_allclose(unit.build_up_time, dist.filling_time - local, rtol=1e-12)
+
+
+def test_ep_delay_and_exponential_diagram(make_scenario, coach) -> None:
+    ep = BrakeCommand(transmission="ep", ep_delay=0.3)
+    base = standard_inputs(make_scenario(2)).units[0]
+    with_ep = standard_inputs(make_scenario(2, brake_command=ep)).units
+    assert_allclose([u.delay_time for u in with_ep], base.delay_time + 0.3, rtol=1e-12)
+    # exponential rise (same filling time): t_e = ∫(1 − F/F_B) dt; 1 − e^(−3τ) rises faster
+    # than the linear diagram at first, so the equivalent response time is shorter
+    exp = coach.model_copy(update={"distributor": Distributor(shape="exponential")})
+    unit = standard_inputs(make_scenario(vehicles=(exp,))).units[0]
+    assert unit.equivalent_response_time < base.equivalent_response_time
+    assert unit.build_up_time > 0.0
+
+
+def test_pneumatic_wave_only_when_asked(make_scenario) -> None:
+    scenario = make_scenario(5)
+    simultaneous = standard_inputs(scenario).units
+    waved = standard_inputs(scenario, simultaneous=False).units
+    assert_allclose([u.delay_time for u in simultaneous], simultaneous[0].delay_time, rtol=1e-12)
+    delays = [w.delay_time - s.delay_time for w, s in zip(waved, simultaneous, strict=True)]
+    assert_allclose(delays, [(13.0 + 26.0 * k) / 250.0 for k in range(5)], rtol=1e-12)
+
+
+def test_resistance_as_davis(make_scenario, coach) -> None:
+    law = Specific(f0=0.0019, f1=0.00025, f2=0.0024)
+    vehicle = coach.model_copy(update={"resistance": law})
+    davis = coach.model_copy(update={"resistance": Davis(a=1000.0, b=10.0, c=5.0, headwind=2.0)})
+    off = standard_inputs(make_scenario(vehicles=(vehicle,))).resistance
+    assert off == (0.0, 0.0, 0.0)  # the scenario's running_resistance is off
+    a, b, c = standard_inputs(
+        make_scenario(vehicles=(davis, davis), running_resistance=True)
+    ).resistance
+    # a + b·v + c·(v + Δv)² expanded, two vehicles
+    assert_allclose((a, b, c), (2 * (1000.0 + 5.0 * 4.0), 2 * (10.0 + 20.0), 10.0), rtol=1e-14)
+
+
+def test_gradient_constant_and_profile(make_scenario) -> None:
+    level = standard_calculation(standard_inputs(make_scenario(1)))
+    up = standard_calculation(standard_inputs(make_scenario(1, track=Track(gradient=0.01))))
+    assert_allclose(up.gradient_force, 30e3 * GRAVITY * 0.01, rtol=1e-14)
+    assert up.stopping_distance < level.stopping_distance
+    # a profile that is level for the first 500 m and then 20 ‰ uphill: the mean over the
+    # standard's stopping distance s is 0.02·(s − 500)/s
+    track = Track(profile=GradientProfile(position=[0.0, 500.0], gradient=[0.0, 0.02]))
+    inputs = standard_inputs(make_scenario(1, track=track))
+    s = standard_calculation(inputs).stopping_distance
+    assert_allclose(inputs.gradient, 0.02 * (s - 500.0) / s, rtol=1e-3)
+
+
+@pytest.mark.parametrize(("v0_kmh", "speed_used"), [(160, 160), (250, 200), (130, 120)])
+def test_braked_weight_reference_speed(make_scenario, v0_kmh: float, speed_used: float) -> None:
+    scenario = make_scenario(3, initial_speed=v0_kmh / 3.6)
+    lam = train_braked_weight(scenario, standard_calculation(standard_inputs(scenario)))
+    assert lam.value is not None and lam.curve == "train"
+    assert_allclose(lam.reference_speed * 3.6, speed_used, rtol=1e-12)
+    assert (lam.reason == "") == (v0_kmh == speed_used)
+
+
+def test_braked_weight_below_the_table(make_scenario) -> None:
+    scenario = make_scenario(1, initial_speed=80 / 3.6)
+    lam = train_braked_weight(scenario, standard_calculation(standard_inputs(scenario)))
+    assert lam.value is None and lam.curve == "single-vehicle"
+    assert "80 km/h" in lam.reason
+    assert math.isfinite(lam.stopping_distance)
