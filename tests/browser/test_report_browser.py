@@ -139,3 +139,43 @@ def test_comparison_report_in_chromium(browser, founding_fast, tmp_path) -> None
     assert _visible_traces(page, "s1") == 2  # only the peaks chart's lines remain
     page.screenshot(path=str(tmp_path / "comparison_report.png"), full_page=True)
     assert errors == []
+
+
+STUDY = """
+name = "browser-study"
+base = "coaches-10x30t"
+seed = 3
+samples = 4
+chunk_size = 2
+output_step = "0.1 s"
+
+[[random]]
+field = "train.vehicles[*].brake.pad_friction"
+distribution = "uniform"
+low = 0.30
+high = 0.40
+per_item = false
+
+[limits]
+max_compression = "18 kN"
+"""
+
+
+def test_study_report_in_chromium(browser, tmp_path) -> None:
+    """A real (small) study: every histogram, exceedance and sensitivity chart renders, the
+    limit's exceedance probability is shown, and the console stays clean."""
+    from brakewave.report import render_study_report
+    from brakewave.studies import load_study, run_study, summary
+
+    study_file = tmp_path / "study.toml"
+    study_file.write_text(STUDY, encoding="utf-8")
+    study = load_study(study_file)
+    run = run_study(study, tmp_path / "out", workers=1)
+    path = tmp_path / "study.html"
+    path.write_text(render_study_report(run.table, summary(run.table, study)), encoding="utf-8")
+    page, errors = _open(browser, path)
+    # 6 metrics × (histogram + exceedance) + 6 sensitivity charts
+    _assert_charts_rendered(page, expected=18)
+    assert "P(metric &gt; limit)" in path.read_text(encoding="utf-8")
+    page.screenshot(path=str(tmp_path / "study_report.png"), full_page=True)
+    assert errors == []

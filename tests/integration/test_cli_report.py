@@ -64,3 +64,24 @@ def test_run_and_compare_with_report(tmp_path) -> None:
     assert result.exit_code == 0, result.output
     html = (compare_out / "report.html").read_text(encoding="utf-8")
     assert "loco120-9x30t" in html and "coaches-10x30t" in html
+
+
+def test_study_report_from_the_command_and_from_the_directory(tmp_path) -> None:
+    """``study --report`` writes report.html; ``report DIR`` on a study directory rebuilds the
+    same page from results.parquet and summary.json."""
+    study_file = tmp_path / "study.toml"
+    study_file.write_text(
+        'name = "cli-study"\nbase = "coaches-10x30t"\nseed = 1\nsamples = 2\n'
+        'output_step = "0.1 s"\n[[random]]\nfield = "train.vehicles[*].load"\n'
+        'distribution = "uniform"\nlow = "0 t"\nhigh = "5 t"\nper_item = true\n',
+        encoding="utf-8",
+    )
+    out = tmp_path / "out"
+    args = ["study", str(study_file), "-o", str(out), "--workers", "1", "--report"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    fresh = (out / "report.html").read_text(encoding="utf-8")
+    assert "brakewave study: cli-study" in fresh and "http" not in fresh
+    rebuilt = tmp_path / "again.html"
+    assert CliRunner().invoke(app, ["report", str(out), "-o", str(rebuilt)]).exit_code == 0
+    assert rebuilt.read_text(encoding="utf-8") == fresh

@@ -17,14 +17,15 @@ __all__ = ["register"]
 
 def report(
     directory: Annotated[
-        Path, typer.Argument(help="Output directory of `brakewave run` (holds summary.json).")
+        Path,
+        typer.Argument(help="Output directory of `brakewave run` or `brakewave study`."),
     ],
     output: Annotated[
         Path | None,
         typer.Option("-o", "--output", help="Report file [default: DIR/report.html]."),
     ] = None,
 ) -> None:
-    """Write a self-contained HTML report of a run from its output directory."""
+    """Write a self-contained HTML report of a run or a study from its output directory."""
     from brakewave.cli import RunFailure, UserError, stdout
     from brakewave.io.results_files import atomic_write_bytes
     from brakewave.report import REPORT_FILE, render_run_data, run_data_from_directory
@@ -36,7 +37,11 @@ def report(
     if target.is_dir():
         raise UserError(f"{target}: is a directory")
     try:
-        html = render_run_data(run_data_from_directory(directory))
+        html = (
+            _study_report(directory)
+            if (directory / "results.parquet").is_file()
+            else render_run_data(run_data_from_directory(directory))
+        )
     except ReportInputError as error:
         raise UserError(str(error)) from error
     try:
@@ -44,6 +49,23 @@ def report(
     except OSError as error:
         raise RunFailure(f"cannot write {target}: {error.strerror or error}") from error
     stdout.print(f"wrote {target}", markup=False, highlight=False)
+
+
+def _study_report(directory: Path) -> str:
+    """The report of a ``brakewave study`` output directory (results.parquet, summary.json)."""
+    import json
+
+    import pandas as pd
+
+    from brakewave.report import render_study_report
+    from brakewave.report.data import ReportInputError
+
+    try:
+        summary = json.loads((directory / "summary.json").read_text(encoding="utf-8"))
+        table = pd.read_parquet(directory / "results.parquet")
+    except (OSError, ValueError) as error:
+        raise ReportInputError(f"{directory}: not a readable study directory ({error})") from None
+    return render_study_report(table, summary)
 
 
 def register(app: typer.Typer) -> None:

@@ -36,6 +36,10 @@ def study(
         str | None,
         typer.Option("--scheduler", help="Address of a Dask distributed scheduler."),
     ] = None,
+    report: Annotated[
+        bool,
+        typer.Option("--report", help="Also write report.html, a self-contained HTML report."),
+    ] = False,
 ) -> None:
     """Run every variant of a study (resuming an interrupted one); table, summary, figures."""
     from brakewave.cli import RunFailure, UserError, _check_output, _safe_name, _write, stderr
@@ -55,7 +59,13 @@ def study(
         raise UserError(str(error)) from error
     except OSError as error:
         raise RunFailure(f"cannot write {directory}: {error.strerror or error}") from error
-    _report(loaded, run, _write(directory, _outputs(loaded, run.table)), directory)
+    payloads = _outputs(loaded, run.table)
+    if report:
+        from brakewave.report import render_study_report, report_payload
+        from brakewave.studies import summary
+
+        payloads |= report_payload(render_study_report(run.table, summary(run.table, loaded)))
+    _report(loaded, run, _write(directory, payloads), directory)
 
 
 def _run(loaded, directory: Path, workers, scheduler, console):

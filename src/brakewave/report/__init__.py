@@ -1,4 +1,4 @@
-"""Self-contained HTML reports of runs and comparisons (and, later, studies).
+"""Self-contained HTML reports of runs, comparisons and studies.
 
 Every report is built by pure functions (data → HTML string) and is one file that works
 offline: the figures are hand-written SVG drawn in Python, the only script is a few lines of
@@ -13,6 +13,7 @@ from __future__ import annotations
 from brakewave.report.compare_report import render_comparison_report
 from brakewave.report.data import RunData, run_data_from_directory, run_data_from_result
 from brakewave.report.run_report import render_run_data, render_run_report
+from brakewave.report.study_report import render_study_report
 
 __all__ = [
     "REPORT_FILE",
@@ -20,6 +21,7 @@ __all__ = [
     "render_comparison_report",
     "render_run_data",
     "render_run_report",
+    "render_study_report",
     "report_payload",
     "run_data_from_directory",
     "run_data_from_result",

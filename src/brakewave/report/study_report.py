@@ -1,11 +1,10 @@
 """The report of a study (Monte Carlo or parameter sweep): distributions, percentiles,
 exceedance probabilities and a sensitivity chart.
 
-.. note::
-   Provisional: designed against the tidy results table of the studies feature being written
-   in parallel (one row per variant; parameter columns plus metric columns such as
-   ``stopping_distance`` [m], ``max_compression`` [N], ``max_tension`` [N]). The split between
-   parameters and metrics is taken from :data:`METRICS`; adjust when that table is final.
+The input is the tidy results table of :mod:`brakewave.studies` (one row per variant:
+``variant``, the varied parameters, the metrics of
+:data:`brakewave.studies.evaluate.METRICS` and ``status``) and its ``summary.json`` contents
+(:func:`brakewave.studies.summary`), whose exceedance probabilities are shown as given.
 
 Sensitivity is Spearman's rank correlation between each parameter and each metric (robust to
 monotonic non-linearity; no extra dependency).
@@ -31,20 +30,24 @@ METRICS = {
     "max_compression": ("max compression", 1.0e3, "kN"),
     "max_tension": ("max tension", 1.0e3, "kN"),
     "max_deceleration": ("max deceleration", 1.0, "m/s²"),
+    "max_jerk": ("max jerk", 1.0, "m/s³"),
 }
 PERCENTILES = (1, 5, 10, 50, 90, 95, 99)  # [%]
 
 
 def _split(frame: pd.DataFrame) -> tuple[list[str], list[str]]:
     """(metric columns, numeric parameter columns) of a study table."""
+    from brakewave.studies.evaluate import METRICS as STUDY_METRICS
+
     metrics = [c for c in METRICS if c in frame.columns]
     params = [
         c
         for c in frame.columns
-        if c not in metrics
+        if c not in METRICS
+        and c not in STUDY_METRICS
         and pd.api.types.is_numeric_dtype(frame[c])
         and frame[c].nunique() > 1
-        and c not in ("variant", "seed")
+        and c not in ("variant", "seed", "sample", "steps")
     ]
     return metrics, params
 
@@ -116,11 +119,24 @@ def sensitivity_chart(frame: pd.DataFrame, metric: str, params: list[str]) -> st
     return figure(svg, f"Rank correlation of every varied parameter with the {METRICS[metric][0]}.")
 
 
+def exceedance_table(summary: dict[str, Any]) -> str:
+    """P(metric > limit) for the limits of the study file (``summary["exceedance"]``)."""
+    rows = []
+    for metric, item in summary.get("exceedance", {}).items():
+        label, scale, unit = METRICS.get(metric, (metric, 1.0, ""))
+        probability = item.get("probability")
+        shown = "n/a" if probability is None else f"{probability:.4f}"
+        rows.append([label, fmt(item["limit"], ",.4g", scale, unit), shown])
+    if not rows:
+        return "<p>The study file sets no limits.</p>"
+    return html_table(["metric", "limit", "P(metric > limit)"], rows, [False, True, True])
+
+
 def render_study_report(table: pd.DataFrame, summary: dict[str, Any]) -> str:
     """The HTML report of a study from its tidy results table (one row per variant) and its
     summary (``name`` and any other key figures; shown as given)."""
     metrics, params = _split(table)
-    name = str(summary.get("name", "study"))
+    name = str(summary.get("name", summary.get("study", "study")))
     figures = "".join(
         f'<h3>{esc(METRICS[m][0])}</h3><div class="grid2">{histogram_chart(table, m)}'
         f"{exceedance_chart(table, m)}</div>"
@@ -132,10 +148,15 @@ def render_study_report(table: pd.DataFrame, summary: dict[str, Any]) -> str:
         else ("<p>No varied numeric parameter.</p>")
     )
     items = [card("variants", f"{len(table):,d}"), card("varied parameters", str(len(params)))]
-    items += [card(str(k), str(v)) for k, v in summary.items() if k != "name" and np.isscalar(v)]
+    items += [
+        card(str(k), str(v))
+        for k, v in summary.items()
+        if k not in ("name", "variants") and np.isscalar(v)
+    ]
     sections = [
         section("Study", cards(items)),
         section("Percentiles", percentile_table(table, metrics)),
+        section("Exceedance of the study's limits", exceedance_table(summary)),
         section("Distributions and exceedance probabilities", figures),
         section("Sensitivity", sens),
     ]
@@ -143,5 +164,5 @@ def render_study_report(table: pd.DataFrame, summary: dict[str, Any]) -> str:
         f"brakewave study: {name}",
         "Distributions of the metrics over all variants.",
         sections,
-        footer="brakewave study report (provisional)",
+        footer="brakewave study report",
     )
