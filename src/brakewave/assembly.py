@@ -17,6 +17,7 @@ from brakewave.physics import motion as pm
 from brakewave.physics.brakes import (
     brake_gain,
     brake_onset_times,
+    curve_columns,
     cylinder_area,
     element_gain,
     filling_table,
@@ -181,11 +182,46 @@ def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool
         law, k1, k2, k3, k4, k5 = friction_law(brake)
         row[pm.V_LAW], row[pm.V_FRICTION] = law, k1
         row[pm.V_K2], row[pm.V_K3], row[pm.V_K4], row[pm.V_K5] = k2, k3, k4, k5
+        if brake.kind == "disc" and brake.pad_friction_curve is not None:
+            _put_curve(row, pm.V_CURVE_COUNT, pm.V_CURVE, brake.pad_friction_curve)
     if resistance:
         a, b, c, dv = resistance_coefficients(vehicle.resistance, mass)
         row[pm.V_RES_A], row[pm.V_RES_B], row[pm.V_RES_C], row[pm.V_RES_DV] = a, b, c, dv
     row[pm.V_OFFSET] = offset
     return row
+
+
+def _put_curve(row: FloatArray, count_column: int, first_column: int, curve) -> None:
+    row[count_column] = len(curve.speed)
+    row[first_column : first_column + 2 * pm.CURVE_WIDTH] = curve_columns(curve)
+
+
+def _track_brakes(scenario: Scenario, veh: FloatArray, emergency_starts: FloatArray) -> None:
+    """Fill the magnetic-track-brake columns: acting from the vehicle's emergency start plus
+    the lowering delay, if the run starts at or above the activation speed."""
+    for i, vehicle in enumerate(scenario.train.vehicles):
+        mg = vehicle.track_brake
+        if mg is None or scenario.initial_speed < mg.activation_speed:
+            continue
+        if not np.isfinite(emergency_starts[i]):
+            continue
+        veh[i, pm.V_MG_FORCE] = mg.magnet_count * mg.attraction_force
+        veh[i, pm.V_MG_START] = emergency_starts[i] + mg.delay
+        veh[i, pm.V_MG_RELEASE] = mg.release_speed
+        _put_curve(veh[i], pm.V_MG_COUNT, pm.V_MG_CURVE, mg.friction)
+
+
+def _emergency_starts(scenario: Scenario) -> FloatArray:
+    """When each distributor receives the first emergency command [s] (inf if none)."""
+    command = scenario.brake_command
+    vehicles = scenario.train.vehicles
+    sensitivity = np.array([v.distributor.sensitivity_delay for v in vehicles])
+    if command.kind == "emergency":
+        return wave_arrival_times(scenario) + sensitivity
+    times = [step.time for step in command.schedule if step.action == "emergency"]
+    if not times:
+        return np.full(len(vehicles), np.inf)
+    return times[0] + command_delays(scenario) + sensitivity
 
 
 def _coupling_row(coupling: Coupling) -> FloatArray:
@@ -250,6 +286,7 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
             for i, v in enumerate(vehicles)
         ]
     )
+    _track_brakes(scenario, veh, _emergency_starts(scenario))
     cpl = np.array([_coupling_row(c) for c in scenario.train.couplings]).reshape(
         max(n - 1, 0), pc.N_COUPLING_PARAMS
     )
@@ -290,11 +327,12 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
 
 def _corners(veh, fill_t, fill_f, fill_n) -> FloatArray:
     """Times at which a brake force has a corner (sorted): the breakpoints of every filling
-    diagram and the instant each brake force starts. The engines end a step on each, so that
-    no step straddles a kink of the right-hand side."""
+    diagram, the instant each brake force starts and the instants the track brakes drop. The
+    engines end a step on each, so that no step straddles a kink of the right-hand side."""
     times = [veh[i, pm.V_START] + fill_t[i, : fill_n[i]] for i in range(veh.shape[0])]
     onset = brake_onset_times(veh, fill_t, fill_f, fill_n)
-    return np.unique(np.concatenate([*times, onset[np.isfinite(onset)]]))
+    track = veh[veh[:, pm.V_MG_FORCE] > 0.0, pm.V_MG_START]
+    return np.unique(np.concatenate([*times, onset[np.isfinite(onset)], track]))
 
 
 def _first_phase_duration(vehicle: Vehicle, times: FloatArray, count: int) -> float:

@@ -10,7 +10,12 @@ from numpy.testing import assert_allclose
 import brakewave as bw
 from brakewave.io import load_vehicle
 
-CASES = ("coaches-10x40t-block", "freight-loco-20x90t-G")
+CASES = (
+    "coaches-10x40t-block",
+    "freight-loco-20x90t-G",
+    "coaches-10x30t-mg",
+    "coaches-10x30t-pad-curve",
+)
 
 
 @pytest.fixture(scope="module")

@@ -8,7 +8,9 @@ from brakewave.components.brake import (
     DiscBrake,
     Distributor,
     FillingTable,
+    FrictionCurve,
     KarwatzkiFriction,
+    TrackBrake,
 )
 from brakewave.components.coupling import Coupling, CouplingSide
 from brakewave.components.resistance import Davis, NoResistance, Resistance, Specific
@@ -26,11 +28,13 @@ __all__ = [
     "DiscBrake",
     "Distributor",
     "FillingTable",
+    "FrictionCurve",
     "GradientProfile",
     "KarwatzkiFriction",
     "NoResistance",
     "Resistance",
     "Specific",
     "Track",
+    "TrackBrake",
     "Vehicle",
 ]

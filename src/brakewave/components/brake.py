@@ -27,12 +27,15 @@ from brakewave.components.base import (
 __all__ = [
     "BLOCK_MATERIALS",
     "BRAKE_POSITIONS",
+    "MAX_CURVE_POINTS",
     "BlockBrake",
     "BrakeEquipment",
     "DiscBrake",
     "Distributor",
     "FillingTable",
+    "FrictionCurve",
     "KarwatzkiFriction",
+    "TrackBrake",
 ]
 
 
@@ -202,6 +205,47 @@ class Distributor(Component):
         return self
 
 
+MAX_CURVE_POINTS = 8
+"""Most points of a friction-against-speed curve (they travel in the vehicle's parameter row)."""
+
+
+class FrictionCurve(Component):
+    """A friction coefficient against speed, linear between points and constant beyond."""
+
+    speed: Annotated[list[float], Field(min_length=2, max_length=MAX_CURVE_POINTS)] = Field(
+        ..., description="Speeds [m/s], strictly increasing ('km/h' strings accepted)."
+    )
+    friction: Annotated[list[float], Field(min_length=2, max_length=MAX_CURVE_POINTS)] = Field(
+        ..., description="Friction coefficients [-], each in (0, 1]."
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _units(cls, data: object) -> object:
+        if isinstance(data, dict) and isinstance(data.get("speed"), list):
+            data = {**data, "speed": [_SPEED(v) for v in data["speed"]]}
+        return data
+
+    @model_validator(mode="after")
+    def _check(self) -> FrictionCurve:
+        if len(self.speed) != len(self.friction):
+            raise ValueError("'speed' and 'friction' must have the same length")
+        if any(b <= a for a, b in zip(self.speed, self.speed[1:], strict=False)):
+            raise ValueError("curve speeds must increase strictly")
+        if any(not 0.0 < mu <= 1.0 for mu in self.friction):
+            raise ValueError("friction coefficients must lie in (0, 1]")
+        return self
+
+
+def _SPEED(value: object) -> float:
+    from brakewave.units import UnitParseError, to_si
+
+    try:
+        return to_si(value, "m/s")
+    except UnitParseError as exc:
+        raise ValueError(str(exc)) from None
+
+
 class _CylinderAndRigging(Component):
     """Brake cylinders and the rigging that turns their force into the normal force on the
     friction elements (pads or blocks):
@@ -260,6 +304,9 @@ class DiscBrake(_CylinderAndRigging):
         le=1.0,
         description="Disc/pad friction coefficient μ_g, constant (UIC 541-3) [-]; 0.35 "
         "(seed, physics.md §2.2).",
+    )
+    pad_friction_curve: FrictionCurve | None = Field(
+        None, description="μ_g against speed; replaces the constant pad_friction."
     )
 
     @model_validator(mode="after")
@@ -335,6 +382,44 @@ class BlockBrake(_CylinderAndRigging):
     def friction_law(self) -> KarwatzkiFriction:
         """The block friction parameters in force."""
         return self.friction if self.friction is not None else BLOCK_MATERIALS[self.material]
+
+
+class TrackBrake(Component):
+    """Magnetic track brake (Mg): magnets pressed on the rails, independent of wheel–rail
+    adhesion (physics.md §2.3). Retarding force ``F = n_magnets · F_attraction · μ_Mg(v)``.
+
+    It acts with an emergency command only: lowered ``delay`` after the command reaches the
+    vehicle's distributor when the train runs at or above ``activation_speed`` at the start of
+    the run, and lifted when the vehicle slows below ``release_speed``.
+    """
+
+    magnet_count: int = Field(
+        4, ge=1, le=16, description="Magnets [-]; 4: one per rail on each of two bogies (choice)."
+    )
+    attraction_force: Force = Field(
+        70_000.0,
+        gt=0.0,
+        le=2.0e5,
+        description="Attractive force of one magnet [N]; 70 kN, the upper mainline value "
+        "(35 to > 70 kN, physics.md §2.3 [S]).",
+    )
+    friction: FrictionCurve = Field(
+        default_factory=lambda: FrictionCurve(
+            speed=[0.0, 50 / 3.6, 100 / 3.6, 200 / 3.6, 300 / 3.6],
+            friction=[0.25, 0.15, 0.12, 0.10, 0.10],
+        ),
+        description="Shoe/rail friction against speed; default about 0.1 at high speed rising "
+        "to 0.25 at standstill (physics.md §2.3 [U], choice).",
+    )
+    delay: Time = Field(
+        1.0, ge=0.0, le=10.0, description="Lowering time after the command arrives [s]; choice."
+    )
+    activation_speed: quantity("m/s") = Field(
+        0.0, ge=0.0, description="Switched on only at or above this initial speed [m/s]."
+    )
+    release_speed: quantity("m/s") = Field(
+        0.0, ge=0.0, description="Lifted below this speed [m/s] (0: acts to standstill)."
+    )
 
 
 BrakeEquipment = DiscBrake | BlockBrake

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pydantic import Field, field_validator
 
 from brakewave.components.base import Component, Fraction, Length, Mass
-from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor
+from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor, TrackBrake
 from brakewave.components.resistance import NoResistance, Resistance
 
 __all__ = ["Vehicle"]
@@ -41,6 +41,9 @@ class Vehicle(Component):
         "an unbraked vehicle.",
     )
     distributor: Distributor = Field(default_factory=Distributor)
+    track_brake: TrackBrake | None = Field(
+        None, description="Magnetic track brake, acting with emergency commands."
+    )
     resistance: Resistance = Field(default_factory=NoResistance)
     coupling: str = Field(
         "uic-buffers-110mm-screw-coupling",

@@ -32,12 +32,16 @@ import numpy as np
 from numba import njit
 
 from brakewave.components import BlockBrake, DiscBrake, Distributor
+from brakewave.components.brake import MAX_CURVE_POINTS
 
 __all__ = [
     "CONSTANT",
+    "CURVE",
     "KARWATZKI",
     "brake_gain",
     "brake_onset_times",
+    "curve_columns",
+    "curve_value",
     "cylinder_area",
     "disc_brake_force",
     "element_gain",
@@ -48,6 +52,7 @@ __all__ = [
     "max_pressure",
     "normal_gain",
     "pressure_fraction",
+    "track_brake_force",
 ]
 
 _EXPONENTIAL_POINTS = 24
@@ -91,8 +96,9 @@ def pressure_fraction(tau, times, fractions, i, count):
     return fractions[i, k - 1] + w * (fractions[i, k] - fractions[i, k - 1])
 
 
-CONSTANT, KARWATZKI = 0, 1
-"""Friction laws of the kernel (``friction_law`` below)."""
+CONSTANT, KARWATZKI, CURVE = 0, 1, 2
+"""Friction laws of the kernel (``friction_law`` below); CURVE: μ against speed from a table
+stored in the vehicle's parameter row (:func:`curve_value`)."""
 
 
 def cylinder_area(brake: DiscBrake | BlockBrake) -> float:
@@ -135,7 +141,8 @@ def friction_law(brake: DiscBrake | BlockBrake) -> tuple[int, float, float, floa
     """The kernel's friction law: (law, k1, k2 [N], k3 [N], k4 [m/s], k5 [m/s]); for a
     constant coefficient (law ``CONSTANT``) only k1 = μ is used."""
     if brake.kind == "disc":
-        return CONSTANT, brake.pad_friction, 0.0, 1.0, 0.0, 1.0
+        law = CONSTANT if brake.pad_friction_curve is None else CURVE
+        return law, brake.pad_friction, 0.0, 1.0, 0.0, 1.0
     law = brake.friction_law
     return KARWATZKI, law.k1, law.k2, law.k3, law.k4, law.k5
 
@@ -147,6 +154,44 @@ def friction_coefficient(law, k1, k2, k3, k4, k5, element_force, speed):
     if law == CONSTANT:
         return k1
     return k1 * (element_force + k2) / (element_force + k3) * (speed + k4) / (speed + k5)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def curve_value(row, i, count_column, first_column, width, x):
+    """Value at ``x`` of a table stored in ``row[i]``: ``row[i, count_column]`` points, the
+    abscissae from ``first_column`` and the values ``width`` columns further; linear between
+    points, constant beyond."""
+    count = int(row[i, count_column])
+    if x <= row[i, first_column]:
+        return row[i, first_column + width]
+    last = first_column + count - 1
+    if x >= row[i, last]:
+        return row[i, last + width]
+    k = first_column + 1
+    while row[i, k] < x:
+        k += 1
+    w = (x - row[i, k - 1]) / (row[i, k] - row[i, k - 1])
+    return row[i, k - 1 + width] + w * (row[i, k + width] - row[i, k - 1 + width])
+
+
+def curve_columns(curve) -> np.ndarray:
+    """A FrictionCurve as the row entries of :func:`curve_value`: speeds then values, each
+    padded to ``MAX_CURVE_POINTS``."""
+    out = np.zeros(2 * MAX_CURVE_POINTS)
+    count = len(curve.speed)
+    out[:count] = curve.speed
+    out[MAX_CURVE_POINTS : MAX_CURVE_POINTS + count] = curve.friction
+    return out
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def track_brake_force(t, speed, start, force, release_speed, mu):
+    """Retarding force of a magnetic track brake [N]: ``force`` = n_magnets · F_attraction
+    times the shoe friction ``mu`` from ``start`` [s] on, while ``speed`` ≥ ``release_speed``
+    (physics.md §2.3; independent of wheel–rail adhesion)."""
+    if force <= 0.0 or t < start or speed < release_speed:
+        return 0.0
+    return force * mu
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -28,7 +28,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from brakewave.physics.brakes import friction_brake_force, pressure_fraction
+from brakewave.components.brake import MAX_CURVE_POINTS
+from brakewave.physics.brakes import (
+    CONSTANT,
+    CURVE,
+    curve_value,
+    friction_brake_force,
+    pressure_fraction,
+    track_brake_force,
+)
 from brakewave.physics.coupling import coupling_force, hysteresis_rate
 from brakewave.physics.resistance import GRAVITY, running_resistance
 
@@ -50,7 +58,12 @@ V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = ran
 V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
 V_LAW, V_ELEMENT_GAIN, V_K2, V_K3, V_K4, V_K5 = range(13, 19)
 """V_FRICTION holds k1 (μ of a constant law); V_K2 … V_K5 the Karwatzki terms (brakes.py)."""
-N_VEHICLE_PARAMS = 19
+CURVE_WIDTH = MAX_CURVE_POINTS
+V_CURVE_COUNT = 19
+V_CURVE = 20  # pad μ(v): speeds in V_CURVE … +CURVE_WIDTH, then the values
+V_MG_FORCE, V_MG_START, V_MG_RELEASE, V_MG_COUNT = range(20 + 2 * CURVE_WIDTH, 24 + 2 * CURVE_WIDTH)
+V_MG_CURVE = 24 + 2 * CURVE_WIDTH  # track-brake μ(v), same layout
+N_VEHICLE_PARAMS = V_MG_CURVE + 2 * CURVE_WIDTH
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -112,17 +125,28 @@ def forces_kernel(
         tau = t - veh[i, V_START]
         p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
         pressure_out[i] = p
-        k = (veh[i, V_FRICTION], veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
+        speed = abs(y[n + i])
+        law = int(veh[i, V_LAW])
+        k1 = veh[i, V_FRICTION]
+        if law == CURVE:
+            k1 = curve_value(veh, i, V_CURVE_COUNT, V_CURVE, CURVE_WIDTH, speed)
+            law = CONSTANT
+        k = (k1, veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
         brake_out[i] = friction_brake_force(
             p,
-            abs(y[n + i]),
+            speed,
             veh[i, V_AREA],
             veh[i, V_OPPOSING],
             veh[i, V_GAIN],
             veh[i, V_ELEMENT_GAIN],
-            int(veh[i, V_LAW]),
+            law,
             k,
         )
+        if veh[i, V_MG_FORCE] > 0.0:
+            mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
+            brake_out[i] += track_brake_force(
+                t, speed, veh[i, V_MG_START], veh[i, V_MG_FORCE], veh[i, V_MG_RELEASE], mu
+            )
         if constant_grade:
             grade = profile_g[0]
         else:

@@ -1,0 +1,110 @@
+"""Speed-dependent friction curves (disc pads, track-brake shoes) and the magnetic track brake
+(physics.md §2.2–2.3)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import brakewave as bw
+from brakewave.assembly import assemble
+from brakewave.components import FrictionCurve, TrackBrake
+from brakewave.physics import motion as pm
+from brakewave.physics.brakes import curve_columns, curve_value, track_brake_force
+from brakewave.scenario import BrakeCommand
+
+KMH = 1 / 3.6
+
+
+def _row(curve: FrictionCurve) -> np.ndarray:
+    row = np.zeros((1, 1 + 2 * pm.CURVE_WIDTH))
+    row[0, 0] = len(curve.speed)
+    row[0, 1:] = curve_columns(curve)
+    return row
+
+
+def test_curve_value_is_linear_between_points_and_constant_beyond():
+    curve = FrictionCurve(speed=["0 km/h", "100 km/h", "200 km/h"], friction=[0.4, 0.3, 0.2])
+    row = _row(curve)
+    for speed, expected in [(0.0, 0.4), (50 * KMH, 0.35), (150 * KMH, 0.25), (300 * KMH, 0.2)]:
+        # linear interpolation: rounding only
+        assert_allclose(curve_value(row, 0, 0, 1, pm.CURVE_WIDTH, speed), expected, rtol=1e-12)
+
+
+def test_curve_validation():
+    with pytest.raises(ValueError, match="increase strictly"):
+        FrictionCurve(speed=[0.0, 0.0], friction=[0.3, 0.3])
+    with pytest.raises(ValueError, match=r"\(0, 1\]"):
+        FrictionCurve(speed=[0.0, 1.0], friction=[0.3, 1.3])
+    with pytest.raises(ValueError, match="same length"):
+        FrictionCurve(speed=[0.0, 1.0, 2.0], friction=[0.3, 0.3])
+
+
+def test_track_brake_force_law():
+    """F = n · F_attraction · μ(v) from its start while v ≥ the release speed."""
+    assert track_brake_force(1.0, 10.0, 2.0, 140e3, 0.0, 0.2) == 0.0  # not yet lowered
+    assert track_brake_force(3.0, 10.0, 2.0, 140e3, 0.0, 0.2) == pytest.approx(28e3)
+    assert track_brake_force(3.0, 4.0, 2.0, 140e3, 5.0, 0.2) == 0.0  # lifted below 5 m/s
+
+
+def _mg_scenario(**track):
+    scenario = bw.load_scenario("coaches-10x30t-mg")
+    if not track:
+        return scenario
+    vehicles = tuple(
+        v.model_copy(update={"track_brake": TrackBrake(**track)}) for v in scenario.train.vehicles
+    )
+    return scenario.model_copy(
+        update={"train": scenario.train.model_copy(update={"vehicles": vehicles})}
+    )
+
+
+def test_track_brake_columns_follow_the_emergency_command():
+    """Lowered `delay` after the distributor starts; 4 × 35 kN in the library coach."""
+    p = assemble(_mg_scenario())
+    assert_allclose(p.veh[:, pm.V_MG_FORCE], 4 * 35e3, rtol=1e-12)
+    assert_allclose(p.veh[:, pm.V_MG_START], p.veh[:, pm.V_START] + 1.0, rtol=1e-12)
+    assert set(p.veh[:, pm.V_MG_START]) <= set(p.corners)  # its drop is a corner
+
+
+def test_track_brake_needs_an_emergency_and_the_activation_speed():
+    slow = assemble(_mg_scenario(activation_speed="300 km/h"))  # the run starts at 250 km/h
+    assert np.all(slow.veh[:, pm.V_MG_FORCE] == 0.0)
+    service = _mg_scenario().model_copy(
+        update={
+            "brake_command": BrakeCommand(
+                kind="schedule",
+                schedule=[{"time": 0, "action": "service", "reduction": "1.5 bar"}],
+            )
+        }
+    )
+    assert np.all(assemble(service).veh[:, pm.V_MG_FORCE] == 0.0)
+
+
+def test_track_brake_shortens_the_stop_and_balances():
+    """The Mg force adds to the disc brakes (independent of adhesion): a shorter stop, and the
+    energy audit still closes (1e-6, as for the founding cases)."""
+    plain = bw.simulate(bw.load_scenario("coaches-10x30t"))
+    mg = bw.simulate(_mg_scenario())
+    assert mg.metrics.stopping_distance < 0.85 * plain.metrics.stopping_distance
+    assert abs(mg.metrics.energy["residual"]) < 1e-6
+    # after the drop, the retarding force exceeds the disc brake's by n·F·μ(v)
+    k = np.searchsorted(mg.time, 10.0)
+    speed = mg.speed[k, 0]
+    curve = mg.scenario.train.vehicles[0].track_brake.friction
+    mu = np.interp(speed, curve.speed, curve.friction)
+    extra = mg.brake_force[k, 0] - plain.brake_force[np.searchsorted(plain.time, 10.0), 0]
+    assert_allclose(extra, 140e3 * mu, rtol=1e-9)  # same disc force at full pressure
+
+
+def test_pad_friction_curve_sets_the_disc_brake_force():
+    """Disc force = (A p − F_R − R_reg) · C_d · μ(v) with μ from the pad curve."""
+    result = bw.simulate(bw.load_scenario("coaches-10x30t-pad-curve"))
+    brake = result.scenario.train.vehicles[0].brake
+    curve = brake.pad_friction_curve
+    k = np.searchsorted(result.time, 20.0)  # full pressure
+    speed = result.speed[k, 0]
+    constant = bw.simulate(bw.load_scenario("coaches-10x30t")).brake_force[k, 0] / 0.35
+    expected = constant * np.interp(speed, curve.speed, curve.friction)
+    assert_allclose(result.brake_force[k, 0], expected, rtol=1e-12)  # rounding only
