@@ -140,7 +140,11 @@ from brakewave.io.library import (
 from brakewave.scenario import Scenario
 from brakewave.train import Train
 
-__all__ = ["load_scenario", "parse_scenario"]
+__all__ = [
+    "load_scenario",
+    "parse_scenario",
+    "scenario_from_document",
+]
 
 _SCENARIO_KEYS = (
     "name",
@@ -219,7 +223,15 @@ def parse_scenario(text: str, *, file: str, default_name: str = "scenario") -> S
     default_name : str
         The scenario's name when the file sets none.
     """
-    document = parse_toml(text, file)
+    return scenario_from_document(parse_toml(text, file), file=file, default_name=default_name)
+
+
+def scenario_from_document(
+    document: dict[str, Any], *, file: str, default_name: str = "scenario"
+) -> Scenario:
+    """Build a scenario from an already parsed scenario document (nested dicts and lists, as
+    TOML gives them); errors name ``file``. Used by :func:`parse_scenario` and by studies,
+    which vary a document before it is validated."""
     top = Origin(file)
     check_keys(document, _TOP_KEYS, top)
     _check_string(document, "source", top)

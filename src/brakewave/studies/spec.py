@@ -20,7 +20,7 @@ from typing import Any
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import Origin, check_keys, validate
 from brakewave.io.library import case_file, parse_toml
-from brakewave.io.scenario_file import parse_scenario
+from brakewave.io.scenario_file import scenario_from_document
 from brakewave.scenario import Scenario
 from brakewave.studies.evaluate import METRICS
 from brakewave.studies.paths import FieldPath, locations, parse_path, set_values
@@ -303,7 +303,7 @@ def _scenario(document: dict[str, Any], label: str, name: str, file: str, prefix
     """Validate a scenario document with the scenario-file loader; errors in the parts the
     study wrote (``[base]``, a composition's ``train``) name the study file."""
     try:
-        return parse_scenario(_to_toml(document), file=label, default_name=name)
+        return scenario_from_document(document, file=label, default_name=name)
     except ScenarioError as exc:
         written = label == file or (exc.field or "").startswith(("train", "brake_command.position"))
         if not written or exc.file not in (label, None):
@@ -317,27 +317,6 @@ def _scenario(document: dict[str, Any], label: str, name: str, file: str, prefix
 def _plain_dump(scenario: Scenario) -> dict[str, Any]:
     """The scenario as nested dicts and lists (tuples become lists)."""
     return json.loads(json.dumps(scenario.model_dump(), allow_nan=True))
-
-
-def _to_toml(value: Any) -> str:
-    """A TOML document of ``value`` (a dict), every table written inline."""
-    return "\n".join(f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items()) + "\n"
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, dict):
-        return (
-            "{" + ", ".join(f"{json.dumps(k)} = {_toml_value(v)}" for k, v in value.items()) + "}"
-        )
-    if isinstance(value, list | tuple):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float) and not math.isfinite(value):
-        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
-    if isinstance(value, int | float):
-        return repr(value)
-    return json.dumps(value)
 
 
 def _tables(document, key: str, file: str) -> list[dict[str, Any]]:
