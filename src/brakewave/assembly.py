@@ -14,6 +14,7 @@ import numpy as np
 from brakewave.components import Coupling, Vehicle
 from brakewave.physics import coupling as pc
 from brakewave.physics import motion as pm
+from brakewave.physics.adhesion import fluctuation_table
 from brakewave.physics.brakes import (
     brake_gain,
     brake_onset_times,
@@ -25,7 +26,7 @@ from brakewave.physics.brakes import (
     max_pressure,
 )
 from brakewave.physics.commands import Rates, Target, pressure_path, service_target
-from brakewave.physics.resistance import resistance_coefficients
+from brakewave.physics.resistance import GRAVITY, resistance_coefficients
 from brakewave.scenario import Scenario
 
 __all__ = ["Problem", "assemble", "wave_arrival_times"]
@@ -46,6 +47,7 @@ class Problem:
     cpl: FloatArray
     profile_x: FloatArray
     profile_g: FloatArray
+    adh: FloatArray
     y0: FloatArray
     atol: FloatArray
     rtol: float
@@ -60,7 +62,7 @@ class Problem:
     @property
     def model(self) -> tuple:
         """The parameter arrays as the compiled force laws take them:
-        ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g)``."""
+        ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)``."""
         return (
             self.veh,
             self.fill_t,
@@ -69,6 +71,7 @@ class Problem:
             self.cpl,
             self.profile_x,
             self.profile_g,
+            self.adh,
         )
 
     @property
@@ -261,17 +264,45 @@ def _profile(scenario: Scenario) -> tuple[FloatArray, FloatArray]:
     return np.asarray(profile.position, float), np.asarray(profile.gradient, float)
 
 
-def _tolerances(n: int, v0: float, kinetic: float, tol: float) -> FloatArray:
+def _tolerances(n: int, v0: float, kinetic: float, tol: float, size: int) -> FloatArray:
     """Absolute tolerances per state component: the relative tolerance times a scale of each
     quantity (1 m for the front position, 0.1 m for deflections, 1 m/s for speeds, 1 for the
-    hysteresis states, the initial kinetic energy for the work integrals)."""
-    atol = np.empty(pm.state_size(n))
+    hysteresis states, the initial kinetic energy for the work integrals, 1 kN for the WSP
+    force limits)."""
+    atol = np.empty(size)
     atol[0] = tol * 1.0
     atol[1:n] = tol * 0.1
     atol[n : 2 * n] = tol * 1.0
     atol[2 * n : 3 * n - 1] = tol * 1.0
-    atol[3 * n - 1 :] = tol * max(kinetic, 1.0)
+    atol[3 * n - 1 : 4 * n + 2] = tol * max(kinetic, 1.0)
+    atol[4 * n + 2 :] = tol * 1.0e3
     return atol
+
+
+def _adhesion(scenario: Scenario, veh: FloatArray) -> tuple[FloatArray, bool]:
+    """Fill the WSP and adhesion columns; returns the fluctuation table and whether any
+    vehicle is adhesion-limited (then the WSP limits are states)."""
+    adhesion = scenario.track.adhesion
+    n = len(scenario.train.vehicles)
+    if adhesion is None or all(v.wsp is None for v in scenario.train.vehicles):
+        return np.ones((n, 2)), False
+    dt, table = fluctuation_table(
+        n, scenario.seed, adhesion.scatter, adhesion.correlation_time, scenario.solver.max_time
+    )
+    sections = adhesion.sections
+    for i, vehicle in enumerate(scenario.train.vehicles):
+        if vehicle.wsp is None:
+            continue
+        veh[i, pm.V_WSP_UTIL] = vehicle.wsp.utilisation
+        veh[i, pm.V_WSP_TAU] = vehicle.wsp.response_time
+        veh[i, pm.V_ADH_MEAN] = adhesion.mean
+        veh[i, pm.V_ADH_DT] = dt
+        veh[i, pm.V_ADH_SECTIONS] = len(sections)
+        for k, section in enumerate(sections):
+            veh[i, pm.V_ADH_SECTION + k] = section.start
+            veh[i, pm.V_ADH_SECTION + pm.SECTION_WIDTH + k] = section.end
+            veh[i, pm.V_ADH_SECTION + 2 * pm.SECTION_WIDTH + k] = section.factor
+    return table, True
 
 
 def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
@@ -287,6 +318,7 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
         ]
     )
     _track_brakes(scenario, veh, _emergency_starts(scenario))
+    adh, wsp = _adhesion(scenario, veh)
     cpl = np.array([_coupling_row(c) for c in scenario.train.couplings]).reshape(
         max(n - 1, 0), pc.N_COUPLING_PARAMS
     )
@@ -295,8 +327,11 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
     fill_t, fill_f, fill_n = _filling_tables([(t, f) for _, t, f in responses])
     profile_x, profile_g = _profile(scenario)
     v0 = scenario.initial_speed
-    y0 = np.zeros(pm.state_size(n))
+    y0 = np.zeros(pm.state_size(n, wsp))
     y0[n : 2 * n] = v0
+    if wsp:  # every WSP limit starts at the usable adhesion of the start
+        start = veh[:, pm.V_WSP_UTIL] * veh[:, pm.V_ADH_MEAN] * adh[:, 0] * veh[:, pm.V_MASS]
+        y0[4 * n + 2 :] = start * GRAVITY
     tol = scenario.solver.tolerance if tolerance is None else tolerance
     kinetic = 0.5 * float(veh[:, pm.V_INERTIA].sum()) * v0**2
     diagram_end = veh[:, pm.V_START] + fill_t[np.arange(n), fill_n - 1]
@@ -312,8 +347,9 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
         cpl=cpl,
         profile_x=profile_x,
         profile_g=profile_g,
+        adh=adh,
         y0=y0,
-        atol=_tolerances(n, v0, kinetic, tol),
+        atol=_tolerances(n, v0, kinetic, tol, y0.size),
         rtol=tol,
         t0=0.0,
         t_end=scenario.solver.max_time,
@@ -321,18 +357,23 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
         max_steps=scenario.solver.max_steps,
         diagram_end=diagram_end,
         first_phase_end=first_phase_end,
-        corners=_corners(veh, fill_t, fill_f, fill_n),
+        corners=_corners(veh, fill_t, fill_f, fill_n, adh if wsp else None),
     )
 
 
-def _corners(veh, fill_t, fill_f, fill_n) -> FloatArray:
+def _corners(veh, fill_t, fill_f, fill_n, adh=None) -> FloatArray:
     """Times at which a brake force has a corner (sorted): the breakpoints of every filling
-    diagram, the instant each brake force starts and the instants the track brakes drop. The
-    engines end a step on each, so that no step straddles a kink of the right-hand side."""
+    diagram, the instant each brake force starts, the instants the track brakes drop and the
+    sample times of the adhesion. The engines end a step on each, so that no step straddles a
+    kink of the right-hand side."""
     times = [veh[i, pm.V_START] + fill_t[i, : fill_n[i]] for i in range(veh.shape[0])]
     onset = brake_onset_times(veh, fill_t, fill_f, fill_n)
     track = veh[veh[:, pm.V_MG_FORCE] > 0.0, pm.V_MG_START]
-    return np.unique(np.concatenate([*times, onset[np.isfinite(onset)], track]))
+    grid = np.zeros(0)
+    if adh is not None:  # the adhesion samples, linear between them
+        dt = veh[veh[:, pm.V_WSP_UTIL] > 0.0, pm.V_ADH_DT][0]
+        grid = dt * np.arange(adh.shape[1])
+    return np.unique(np.concatenate([*times, onset[np.isfinite(onset)], track, grid]))
 
 
 def _first_phase_duration(vehicle: Vehicle, times: FloatArray, count: int) -> float:

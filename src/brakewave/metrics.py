@@ -35,6 +35,8 @@ class Metrics:
     all_forces_equal_time: float
     max_deceleration: np.ndarray
     energy: dict[str, float]
+    slide_events: np.ndarray
+    max_adhesion_used: np.ndarray
 
 
 def brake_effective_times(problem: Problem) -> np.ndarray:
@@ -93,6 +95,8 @@ def compute_metrics(
     acceleration: np.ndarray,
     coupling_force: np.ndarray,
     command_time: float,
+    adhesion_used: np.ndarray | None = None,
+    adhesion_available: np.ndarray | None = None,
 ) -> Metrics:
     """All metrics of a run; distances and times are counted from the brake command."""
     n = problem.n
@@ -122,4 +126,17 @@ def compute_metrics(
         all_forces_equal_time=float(np.max(problem.diagram_end)),
         max_deceleration=np.max(-acceleration, axis=0),
         energy=energy_audit(problem, raw),
+        slide_events=slide_events(adhesion_used, adhesion_available, n),
+        max_adhesion_used=(np.zeros(n) if adhesion_used is None else np.max(adhesion_used, axis=0)),
     )
+
+
+def slide_events(used: np.ndarray | None, available: np.ndarray | None, n: int) -> np.ndarray:
+    """Number of slides of each vehicle [-]: the output samples where its friction brake is
+    held at the available adhesion itself (the WSP still adapting to a drop of adhesion),
+    counted as separate events when they are not consecutive. 0 without WSP."""
+    if used is None or available is None:
+        return np.zeros(n, dtype=int)
+    sliding = np.isfinite(available) & (used >= available * (1.0 - 1e-9)) & (used > 0.0)
+    starts = sliding & ~np.vstack([np.zeros((1, n), bool), sliding[:-1]])
+    return starts.sum(axis=0)

@@ -49,6 +49,9 @@ class Result:
         Relative cylinder pressure [Pa] and retarding brake force (magnitude) [N].
     coupling_force, coupling_deflection : ndarray, shape (nt, n − 1)
         Force [N] and deflection [m] of each coupling, positive in compression.
+    adhesion_used, adhesion_available : ndarray, shape (nt, n)
+        Friction brake force / weight and the available wheel–rail adhesion [-] (NaN for a
+        vehicle without wheel-slide protection or without an adhesion model).
     metrics : Metrics
         Stopping distance and time, peaks, braking phases, energy audit.
     """
@@ -64,6 +67,8 @@ class Result:
     brake_force: np.ndarray
     coupling_force: np.ndarray
     coupling_deflection: np.ndarray
+    adhesion_used: np.ndarray
+    adhesion_available: np.ndarray
     metrics: Metrics
     stats: SolverStats
     provenance: dict[str, Any] = field(default_factory=dict)
@@ -95,6 +100,8 @@ class Result:
             "all_forces_equal_time": _num(m.all_forces_equal_time),
             "max_deceleration": _num(float(np.max(m.max_deceleration))),
             "energy_residual": _num(m.energy["residual"]),
+            "slide_events": int(np.sum(m.slide_events)),
+            "max_adhesion_used": _num(float(np.max(m.max_adhesion_used))),
             "energy": {k: _num(v) for k, v in m.energy.items()},
             "steps": self.stats.accepted_steps,
             "rejected_steps": self.stats.rejected_steps,
@@ -133,6 +140,8 @@ class Result:
                 "acceleration": self.acceleration,
                 "brake_cylinder_pressure": self.brake_cylinder_pressure,
                 "brake_force": self.brake_force,
+                "adhesion_used": self.adhesion_used,
+                "adhesion_available": self.adhesion_available,
             }
             label, count = "vehicle", self.n_vehicles
         elif table == "couplings":

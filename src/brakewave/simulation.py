@@ -99,11 +99,11 @@ def _build_result(
     n = problem.n
     stuck = raw.stuck.astype(np.int64)
     samples = evaluate_samples(raw.t, raw.y, stuck, raw.direction, n, problem.model)
-    acceleration, coupling, brake, pressure, _ = samples
+    acceleration, coupling, brake, pressure, _, used, available = samples
     deflection = raw.y[:, 1:n]
     position = vehicle_positions(raw.y, n)
     metrics = compute_metrics(
-        problem, raw, acceleration, coupling, scenario.brake_command.start_time
+        problem, raw, acceleration, coupling, scenario.brake_command.start_time, used, available
     )
     stats = SolverStats(
         accepted_steps=raw.accepted_steps,
@@ -124,6 +124,8 @@ def _build_result(
         brake_force=brake,
         coupling_force=coupling,
         coupling_deflection=deflection,
+        adhesion_used=used,
+        adhesion_available=available,
         metrics=metrics,
         stats=stats,
         provenance=provenance(scenario, engine, problem.rtol),

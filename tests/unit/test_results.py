@@ -35,7 +35,8 @@ def single(make_scenario) -> bw.Result:
 def test_array_shapes(result):
     nt = result.time.size
     assert result.n_vehicles == 3 and result.n_couplings == 2
-    for name in ("position", "speed", "acceleration", "brake_cylinder_pressure", "brake_force"):
+    names = ("position", "speed", "acceleration", "brake_cylinder_pressure", "brake_force")
+    for name in (*names, "adhesion_used", "adhesion_available"):
         assert getattr(result, name).shape == (nt, 3), name
     assert result.coupling_force.shape == (nt, 2)
     assert result.coupling_deflection.shape == (nt, 2)
@@ -45,7 +46,7 @@ def test_array_shapes(result):
 def test_vehicles_dataframe(result):
     df = result.to_dataframe()
     nt = result.time.size
-    assert df.shape == (nt * 3, 7)
+    assert df.shape == (nt * 3, 9)
     assert list(df.columns) == [
         "time",
         "vehicle",
@@ -54,6 +55,8 @@ def test_vehicles_dataframe(result):
         "acceleration",
         "brake_cylinder_pressure",
         "brake_force",
+        "adhesion_used",
+        "adhesion_available",
     ]
     assert list(df["vehicle"].iloc[:6]) == [1, 2, 3, 1, 2, 3]
     k = nt // 2

@@ -1,5 +1,6 @@
 """Validated parameter objects. They carry and check parameters; they hold no algorithms."""
 
+from brakewave.components.adhesion import Adhesion, AdhesionSection, WheelSlideProtection
 from brakewave.components.brake import (
     BLOCK_MATERIALS,
     BRAKE_POSITIONS,
@@ -20,6 +21,8 @@ from brakewave.components.vehicle import Vehicle
 __all__ = [
     "BLOCK_MATERIALS",
     "BRAKE_POSITIONS",
+    "Adhesion",
+    "AdhesionSection",
     "BlockBrake",
     "BrakeEquipment",
     "Coupling",
@@ -37,4 +40,5 @@ __all__ = [
     "Track",
     "TrackBrake",
     "Vehicle",
+    "WheelSlideProtection",
 ]

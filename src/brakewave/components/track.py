@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pydantic import Field, model_validator
 
+from brakewave.components.adhesion import Adhesion
 from brakewave.components.base import Component, Fraction, Length
 
 __all__ = ["GradientProfile", "Track"]
@@ -38,4 +39,7 @@ class Track(Component):
     )
     profile: GradientProfile | None = Field(
         None, description="Optional gradient profile; replaces 'gradient'."
+    )
+    adhesion: Adhesion | None = Field(
+        None, description="Wheel–rail adhesion; limits the brakes of vehicles with WSP."
     )

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pydantic import Field, field_validator
 
+from brakewave.components.adhesion import WheelSlideProtection
 from brakewave.components.base import Component, Fraction, Length, Mass
 from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor, TrackBrake
 from brakewave.components.resistance import NoResistance, Resistance
@@ -41,6 +42,11 @@ class Vehicle(Component):
         "an unbraked vehicle.",
     )
     distributor: Distributor = Field(default_factory=Distributor)
+    wsp: WheelSlideProtection | None = Field(
+        None,
+        description="Wheel-slide protection; with the track's adhesion it limits the "
+        "friction brake (an unprotected vehicle is not adhesion-limited).",
+    )
     track_brake: TrackBrake | None = Field(
         None, description="Magnetic track brake, acting with emergency commands."
     )

@@ -174,10 +174,13 @@ def _attempt(
     cpl,
     profile_x,
     profile_g,
+    adh,
     cf,
     bf,
     pf,
     gf,
+    uf,
+    af,
     atol,
     rtol,
 ):
@@ -193,7 +196,7 @@ def _attempt(
             y1[i] = y[i] + h * acc
         rhs_kernel(
             t + C[s] * h, y1, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
-            profile_g, k, s, cf, bf, pf, gf
+            profile_g, adh, k, s, cf, bf, pf, gf, uf, af
         )  # fmt: skip
     worst, worst_q = 0, -1.0
     for i in range(m):
@@ -236,6 +239,7 @@ def integrate(
     cpl,
     profile_x,
     profile_g,
+    adh,
     atol,
     rtol,
     output_step,
@@ -244,7 +248,7 @@ def integrate(
 ):
     """Integrate the train from (t0, y0) until it stops or ``t_end``; see the module doc.
     No step crosses one of the sorted ``corners`` (kinks of the brake forces in time)."""
-    model = (veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g)
+    model = (veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)
     m = y0.shape[0]
     cpl = model[4]
     k = np.zeros((7, m))
@@ -292,7 +296,8 @@ def integrate(
             break
         en, worst = _attempt(
             t, h, y, y1, err, k, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl,
-            profile_x, profile_g, out[0], out[1], out[2], out[3], atol, rtol
+            profile_x, profile_g, adh, out[0], out[1], out[2], out[3], out[4], out[5], atol,
+            rtol
         )  # fmt: skip
         nfev += 6
         if not np.isfinite(en):

@@ -19,6 +19,8 @@ State vector ``y`` (n vehicles, n − 1 couplings)::
     y[4n−1]             resistance work, all vehicles [J]
     y[4n]               gravity work, all vehicles [J]
     y[4n+1]             work done on the couplings ∫ Σ P_j ḋ_j dt [J]
+    y[4n+2 : 5n+2]      WSP force limits L_i [N] (only when the track has an adhesion model
+                        and a vehicle has WSP; :mod:`brakewave.physics.adhesion`)
 
 The work integrals make the energy audit an independent check of the integration.
 """
@@ -29,6 +31,7 @@ import numpy as np
 from numba import njit
 
 from brakewave.components.brake import MAX_CURVE_POINTS
+from brakewave.physics.adhesion import available_adhesion, section_factor
 from brakewave.physics.brakes import (
     CONSTANT,
     CURVE,
@@ -63,7 +66,11 @@ V_CURVE_COUNT = 19
 V_CURVE = 20  # pad μ(v): speeds in V_CURVE … +CURVE_WIDTH, then the values
 V_MG_FORCE, V_MG_START, V_MG_RELEASE, V_MG_COUNT = range(20 + 2 * CURVE_WIDTH, 24 + 2 * CURVE_WIDTH)
 V_MG_CURVE = 24 + 2 * CURVE_WIDTH  # track-brake μ(v), same layout
-N_VEHICLE_PARAMS = V_MG_CURVE + 2 * CURVE_WIDTH
+V_WSP_UTIL = V_MG_CURVE + 2 * CURVE_WIDTH  # WSP utilisation η (0: no WSP limit)
+V_WSP_TAU, V_ADH_MEAN, V_ADH_DT, V_ADH_SECTIONS = range(V_WSP_UTIL + 1, V_WSP_UTIL + 5)
+SECTION_WIDTH = 8
+V_ADH_SECTION = V_WSP_UTIL + 5  # section starts, ends, factors (SECTION_WIDTH each)
+N_VEHICLE_PARAMS = V_ADH_SECTION + 3 * SECTION_WIDTH
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -74,9 +81,9 @@ def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
 
 
 @njit(cache=True, error_model="numpy")
-def state_size(n):
-    """Length of the state vector of a train of ``n`` vehicles."""
-    return 4 * n + 2
+def state_size(n, wsp=False):
+    """Length of the state vector of a train of ``n`` vehicles (n more with WSP limits)."""
+    return 5 * n + 2 if wsp else 4 * n + 2
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -100,15 +107,20 @@ def forces_kernel(
     cpl,
     profile_x,
     profile_g,
+    adh,
     coupling_out,
     brake_out,
     pressure_out,
     gravity_out,
+    used_out,
+    available_out,
 ):
     """Coupling forces, brake forces, cylinder pressures and gravity forces at (t, y).
 
     Fills the buffers with the coupling forces (n − 1) [N], brake forces (n) [N, magnitude],
-    cylinder pressures (n) [Pa] and gravity forces (n) [N, positive = retarding]. Parameter
+    cylinder pressures (n) [Pa], gravity forces (n) [N, positive = retarding], the adhesion
+    used by the friction brake F/(m g) and the available adhesion μ_i (NaN without WSP) [-]
+    (:mod:`brakewave.physics.adhesion`). Parameter
     rows are addressed by index (no array views in the compiled inner loop). The parameter
     arrays are those of :attr:`brakewave.assembly.Problem.model`; :func:`evaluate_forces` is
     the same with them (and the buffers) as tuples. The arrays are passed one by one on the
@@ -119,6 +131,7 @@ def forces_kernel(
         coupling_out[j] = coupling_force(y[1 + j], d_rate, y[2 * n + j], cpl, j)
     position = y[0]
     constant_grade = profile_x.shape[0] == 1
+    wsp = y.shape[0] > 4 * n + 2  # the WSP limits are states
     for i in range(n):
         if i > 0:
             position += y[i]
@@ -132,7 +145,7 @@ def forces_kernel(
             k1 = curve_value(veh, i, V_CURVE_COUNT, V_CURVE, CURVE_WIDTH, speed)
             law = CONSTANT
         k = (k1, veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
-        brake_out[i] = friction_brake_force(
+        demand = friction_brake_force(
             p,
             speed,
             veh[i, V_AREA],
@@ -142,6 +155,18 @@ def forces_kernel(
             law,
             k,
         )
+        weight = veh[i, V_MASS] * GRAVITY
+        if veh[i, V_WSP_UTIL] > 0.0 and wsp:
+            mu = available_adhesion(t, veh[i, V_ADH_DT], adh, i, veh[i, V_ADH_MEAN])
+            mu *= section_factor(
+                position - veh[i, V_OFFSET], veh, i, V_ADH_SECTIONS, V_ADH_SECTION, SECTION_WIDTH
+            )
+            demand = min(demand, y[4 * n + 2 + i], mu * weight)
+            available_out[i] = mu
+        else:
+            available_out[i] = np.nan
+        used_out[i] = demand / weight
+        brake_out[i] = demand
         if veh[i, V_MG_FORCE] > 0.0:
             mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
             brake_out[i] += track_brake_force(
@@ -168,12 +193,15 @@ def rhs_kernel(
     cpl,
     profile_x,
     profile_g,
+    adh,
     dydt,
     stage,
     coupling_out,
     brake_out,
     pressure_out,
     gravity_out,
+    used_out,
+    available_out,
 ):
     """Right-hand side dy/dt of the train (layout in the module docstring), written into row
     ``stage`` of the 2-D array ``dydt``.
@@ -193,10 +221,13 @@ def rhs_kernel(
         cpl,
         profile_x,
         profile_g,
+        adh,
         coupling_out,
         brake_out,
         pressure_out,
         gravity_out,
+        used_out,
+        available_out,
     )
     dydt[stage, 0] = y[n]
     resistance_power = 0.0
@@ -228,27 +259,37 @@ def rhs_kernel(
     dydt[stage, 4 * n - 1] = resistance_power
     dydt[stage, 4 * n] = gravity_power
     dydt[stage, 4 * n + 1] = coupling_power
+    if y.shape[0] > 4 * n + 2:  # WSP force limits, dL/dt = (η A − L)/τ
+        for i in range(n):
+            rate = 0.0
+            if veh[i, V_WSP_UTIL] > 0.0:
+                usable = veh[i, V_WSP_UTIL] * available_out[i] * veh[i, V_MASS] * GRAVITY
+                rate = (usable - y[4 * n + 2 + i]) / veh[i, V_WSP_TAU]
+            dydt[stage, 4 * n + 2 + i] = rate
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def evaluate_forces(t, y, n, model, out):
     """:func:`forces_kernel` with the parameter arrays as the tuple ``model`` =
-    ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g)``
+    ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)``
     (:attr:`brakewave.assembly.Problem.model`) and the buffers as the tuple ``out`` =
-    ``(coupling, brake, pressure, gravity)`` (:func:`force_buffers`)."""
-    veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g = model
-    cf, bf, pf, gf = out
-    forces_kernel(t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, cf, bf, pf, gf)
+    ``(coupling, brake, pressure, gravity, used, available)`` (:func:`force_buffers`)."""
+    veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh = model
+    cf, bf, pf, gf, uf, af = out
+    forces_kernel(
+        t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh, cf, bf, pf, gf, uf,
+        af
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
     """:func:`rhs_kernel` with the tuples of :func:`evaluate_forces`."""
-    veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g = model
-    cf, bf, pf, gf = out
+    veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh = model
+    cf, bf, pf, gf, uf, af = out
     rhs_kernel(
-        t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g,
-        dydt, stage, cf, bf, pf, gf
+        t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh,
+        dydt, stage, cf, bf, pf, gf, uf, af
     )  # fmt: skip
 
 
@@ -260,7 +301,7 @@ def holding_margin(i, n, out, veh):
     acceleration (|net| − F_f − R(0))/m(1 + ξ) in the direction of the net force is then
     positive, consistent with :func:`train_rhs`. ``out`` holds the forces of
     :func:`evaluate_forces` at the current state; ``veh`` the vehicle rows."""
-    coupling_out, brake_out, _, gravity_out = out
+    coupling_out, brake_out, _, gravity_out, _, _ = out
     net = -gravity_out[i]
     if i < n - 1:
         net += coupling_out[i]
@@ -274,15 +315,26 @@ def holding_margin(i, n, out, veh):
 
 @njit(cache=True, error_model="numpy")
 def force_buffers(n):
-    """Empty force buffers ``(coupling, brake, pressure, gravity)`` for a train of ``n``."""
-    return (np.zeros(max(n - 1, 1)), np.zeros(n), np.zeros(n), np.zeros(n))
+    """Empty force buffers ``(coupling, brake, pressure, gravity, used, available)`` for a
+    train of ``n``."""
+    return (
+        np.zeros(max(n - 1, 1)),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros(n),
+        np.zeros(n),
+    )
 
 
 @njit(cache=True, error_model="numpy")
 def evaluate_samples(t, y, stuck, direction, n, model):
-    """Accelerations, coupling forces, brake forces, cylinder pressures and gravity forces at
-    each output sample (rows of ``y``), from the same right-hand side the engines integrate."""
+    """Accelerations, coupling forces, brake forces, cylinder pressures, gravity forces, and
+    the adhesion used and available at each output sample (rows of ``y``), from the same
+    right-hand side the engines integrate."""
     nt = t.shape[0]
+    used = np.zeros((nt, n))
+    available = np.zeros((nt, n))
     acceleration = np.zeros((nt, n))
     coupling = np.zeros((nt, max(n - 1, 1)))
     brake = np.zeros((nt, n))
@@ -297,4 +349,6 @@ def evaluate_samples(t, y, stuck, direction, n, model):
         brake[k] = out[1]
         pressure[k] = out[2]
         gravity[k] = out[3]
-    return acceleration, coupling[:, : n - 1], brake, pressure, gravity
+        used[k] = out[4]
+        available[k] = out[5]
+    return acceleration, coupling[:, : n - 1], brake, pressure, gravity, used, available

@@ -70,7 +70,9 @@ def evaluate(scenario: Scenario) -> dict[str, Any]:
     stuck = raw.stuck.astype(np.int64)
     samples = evaluate_samples(raw.t, raw.y, stuck, raw.direction, problem.n, problem.model)
     acceleration, coupling = samples[0], samples[1]
-    metrics = compute_metrics(problem, raw, acceleration, coupling, scenario.brake_command.time)
+    metrics = compute_metrics(
+        problem, raw, acceleration, coupling, scenario.brake_command.start_time
+    )
     row |= {
         "stopping_distance": metrics.stopping_distance,
         "stopping_time": metrics.stopping_time,

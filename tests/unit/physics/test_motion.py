@@ -44,7 +44,7 @@ def _rhs(p, t, y, stuck=None, direction=None):
     direction = np.ones(n) if direction is None else direction
     dydt = np.zeros((1, y.size))
     out = pm.force_buffers(n)
-    cf, bf, pf, gf = out
+    cf, bf, pf, gf, _, _ = out
     pm.train_rhs(t, y, n, stuck, direction, p.model, dydt, 0, out)
     return dydt[0], cf[: n - 1], bf, pf, gf
 
@@ -155,7 +155,7 @@ def test_holding_margin(problem):
     cf = np.array([12e3, -4e3])
     bf = np.array([40e3, 10e3, 3e3])
     gf = np.array([1e3, 2e3, 3e3])
-    out = (cf, bf, np.zeros(3), gf)
+    out = (cf, bf, np.zeros(3), gf, np.zeros(3), np.zeros(3))
     # Running resistance at rest, R(0) = a + c·Δv² (Davis rows of the fixture, Δv = 0), also
     # holds a vehicle, as it also decelerates a released one in train_rhs.
     net, margin = pm.holding_margin(1, n, out, problem.veh)
@@ -208,7 +208,9 @@ def test_evaluate_samples_matches_train_rhs(problem):
     ts = np.array([0.5, 2.0, 6.0])
     stuck = np.zeros((3, n), np.int64)
     direction = np.ones((3, n))
-    acc, cpl, brake, pressure, gravity = pm.evaluate_samples(ts, ys, stuck, direction, n, p.model)
+    acc, cpl, brake, pressure, gravity, _, _ = pm.evaluate_samples(
+        ts, ys, stuck, direction, n, p.model
+    )
     assert acc.shape == (3, n) and cpl.shape == (3, n - 1)
     for k in range(3):
         dydt, cf, bf, pf, gf = _rhs(p, ts[k], ys[k])

@@ -1,0 +1,72 @@
+"""Wheel–rail adhesion along the track and the vehicles' wheel-slide protection (WSP).
+
+The available adhesion of vehicle i is ``μ_i(t, x) = μ_mean · f(x) · (1 + ε_i(t))`` with a
+deterministic factor f(x) for degraded stretches of the track (wet rail, leaves) and a seeded
+random fluctuation ε_i of relative standard deviation ``scatter`` and correlation time
+``correlation_time`` (an Ornstein–Uhlenbeck process, independent per vehicle). Sources:
+physics.md §2.4 (dry 0.20–0.40, wet 0.10–0.20, leaves down to 0.01; braking design limit
+0.15 [U]). See :mod:`brakewave.physics.adhesion` for the WSP law.
+"""
+
+from __future__ import annotations
+
+from pydantic import Field, model_validator
+
+from brakewave.components.base import Component, Fraction, Length, Time
+
+__all__ = ["Adhesion", "AdhesionSection", "WheelSlideProtection"]
+
+
+class AdhesionSection(Component):
+    """A stretch of track from ``start`` to ``end`` [m] (from the train's starting point)
+    where the adhesion is multiplied by ``factor``."""
+
+    start: Length = Field(..., description="Start of the stretch [m].")
+    end: Length = Field(..., description="End of the stretch [m].")
+    factor: Fraction = Field(..., gt=0.0, le=2.0, description="Adhesion factor there [-].")
+
+    @model_validator(mode="after")
+    def _check(self) -> AdhesionSection:
+        if self.end <= self.start:
+            raise ValueError("a section's end must lie beyond its start")
+        return self
+
+
+class Adhesion(Component):
+    """Wheel–rail adhesion (physics.md §2.4)."""
+
+    mean: Fraction = Field(
+        0.15,
+        gt=0.0,
+        le=0.6,
+        description="Mean adhesion coefficient [-]; 0.15, the braking design limit "
+        "(physics.md §2.4 [U]; wet rail 0.10–0.20 [C]).",
+    )
+    scatter: Fraction = Field(
+        0.1,
+        ge=0.0,
+        le=0.5,
+        description="Relative standard deviation of the fluctuation [-]; choice.",
+    )
+    correlation_time: Time = Field(
+        1.0, gt=0.0, le=600.0, description="Correlation time of the fluctuation [s]; choice."
+    )
+    sections: list[AdhesionSection] = Field(
+        default_factory=list, max_length=8, description="Degraded (or better) stretches."
+    )
+
+
+class WheelSlideProtection(Component):
+    """Wheel-slide protection of a vehicle (EN 15595 / UIC 541-05, physics.md §2.4): it lets the
+    friction brake use at most ``utilisation`` of the available adhesion, and follows changes of
+    the adhesion with the lag ``response_time`` of its control cycle."""
+
+    utilisation: Fraction = Field(
+        0.85,
+        gt=0.0,
+        le=1.0,
+        description="Share of the available adhesion used [-]; 0.85 (physics.md §2.4 [U]).",
+    )
+    response_time: Time = Field(
+        0.5, gt=0.0, le=10.0, description="Time constant of the control cycle [s]; choice."
+    )
