@@ -15,6 +15,7 @@ CASES = (
     "freight-loco-20x90t-G",
     "coaches-10x30t-mg",
     "coaches-10x30t-pad-curve",
+    "coaches-10x40t-block-R",
 )
 
 
@@ -76,3 +77,21 @@ def test_empty_wagons_brake_with_the_empty_pressure():
     start = result.metrics.brake_effective_time[1]
     at_20s = np.interp(start + 20.0, result.time, result.brake_cylinder_pressure[:, 1])
     assert at_20s < 3.8e5  # still filling 20 s after the start in G
+
+
+def test_position_r_high_power_stage():
+    """Position R: 1.5 × the cylinder pressure above 100 km/h, the plain pressure below it;
+    the same train in P (defaults) stops longer from the same speed."""
+    r_case = bw.load_scenario("coaches-10x40t-block-R")
+    result = bw.simulate(r_case)
+    speed = result.speed[:, 0] * 3.6
+    full = result.time > 6.0  # every cylinder at its maximum
+    fast = full & (speed > 105.0)
+    slow = full & (speed < 95.0) & (speed > 1.0)
+    assert fast.any() and slow.any()
+    assert_allclose(result.brake_cylinder_pressure[fast, 0], 1.5 * 3.8e5, rtol=1e-12)
+    assert_allclose(result.brake_cylinder_pressure[slow, 0], 3.8e5, rtol=1e-12)
+    p_vehicle = load_vehicle("coach-24m-block")
+    p_train = r_case.train.model_copy(update={"vehicles": (p_vehicle,) * 10})
+    p_result = bw.simulate(r_case.model_copy(update={"train": p_train}))
+    assert result.metrics.stopping_distance < 0.95 * p_result.metrics.stopping_distance

@@ -68,6 +68,8 @@ BRAKE_POSITIONS: dict[str, dict[str, float]] = {
     # Release times (max → ~0.4 bar) as midpoints of P 15–20 s, G 45–60 s (same source).
     "P": {"filling_time": 4.0, "first_phase_time": 0.5, "release_time": 18.0},
     "G": {"filling_time": 24.0, "first_phase_time": 0.5, "release_time": 50.0},
+    # R: the times of P (physics.md §1.3: R = P with a higher, speed-dependent force).
+    "R": {"filling_time": 4.0, "first_phase_time": 0.5, "release_time": 18.0},
 }
 """Registry: brake position → its default filling-diagram times [s]."""
 
@@ -78,7 +80,9 @@ class Distributor(Component):
     After the braking wave reaches the vehicle and the sensitivity delay has passed, the brake
     cylinder pressure rises quickly to ``first_phase_fraction`` of ``max_pressure`` within
     ``first_phase_time`` (the *first phase*), then to ``max_pressure`` at ``filling_time`` and
-    stays there. ``brake_position`` ("P" passenger, "G" goods) sets the default times
+    stays there. In position "R" the pressure is ``high_power_factor`` times higher while the
+    vehicle runs faster than ``high_power_speed`` (the speed-dependent high-power stage).
+    ``brake_position`` ("P" passenger, "G" goods, "R" rapid) sets the default times
     (``BRAKE_POSITIONS``); given times override it. ``shape = "exponential"`` replaces the
     second, linear rise by the exponential ``1 − exp(−3τ/τ_f)``, which reaches 95 % of the rise
     at ``filling_time`` (the UIC definition of the filling time, physics.md §1.3–1.4). A
@@ -89,7 +93,9 @@ class Distributor(Component):
     ``empty_mass`` to ``max_pressure`` at ``loaded_mass`` (physics.md §1.2).
     """
 
-    brake_position: Literal["P", "G"] = Field("P", description="Brake position P or G.")
+    brake_position: Literal["P", "G", "R"] = Field(
+        "P", description="Brake position P, G or R (P with the high-power stage)."
+    )
     max_pressure: Pressure = Field(
         380_000.0,
         gt=0.0,
@@ -158,6 +164,20 @@ class Distributor(Component):
     )
     table: FillingTable | None = Field(
         None, description="Optional explicit diagram; replaces the parameters above."
+    )
+    high_power_factor: float = Field(
+        1.5,
+        ge=1.0,
+        le=3.0,
+        description="Position R: cylinder pressure factor of the high-power stage [-]; 1.5, "
+        "choice (physics.md §1.3 gives no value).",
+    )
+    high_power_speed: quantity("m/s") = Field(
+        100 / 3.6,
+        ge=0.0,
+        le=120.0,
+        description="Position R: speed above which the high-power stage acts [m/s]; 100 km/h, "
+        "choice.",
     )
     load_control: Literal["none", "two-stage", "continuous"] = Field(
         "none", description="Empty/loaded control of the maximum pressure."

@@ -70,7 +70,9 @@ V_WSP_UTIL = V_MG_CURVE + 2 * CURVE_WIDTH  # WSP utilisation η (0: no WSP limit
 V_WSP_TAU, V_ADH_MEAN, V_ADH_DT, V_ADH_SECTIONS = range(V_WSP_UTIL + 1, V_WSP_UTIL + 5)
 SECTION_WIDTH = 8
 V_ADH_SECTION = V_WSP_UTIL + 5  # section starts, ends, factors (SECTION_WIDTH each)
-N_VEHICLE_PARAMS = V_ADH_SECTION + 3 * SECTION_WIDTH
+V_HP_FACTOR = V_ADH_SECTION + 3 * SECTION_WIDTH  # position R: pressure factor (1: none)
+V_HP_SPEED = V_HP_FACTOR + 1  # … above this speed
+N_VEHICLE_PARAMS = V_HP_SPEED + 1
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -137,8 +139,10 @@ def forces_kernel(
             position += y[i]
         tau = t - veh[i, V_START]
         p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
-        pressure_out[i] = p
         speed = abs(y[n + i])
+        if speed > veh[i, V_HP_SPEED]:  # position R, high-power stage (factor 1 otherwise)
+            p *= veh[i, V_HP_FACTOR]
+        pressure_out[i] = p
         law = int(veh[i, V_LAW])
         k1 = veh[i, V_FRICTION]
         if law == CURVE:
