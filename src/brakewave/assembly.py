@@ -176,7 +176,7 @@ def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool
     row[pm.V_START] = start
     row[pm.V_PMAX] = max_pressure(vehicle.distributor, mass)
     row[pm.V_K3] = row[pm.V_K5] = 1.0  # keeps the unused Karwatzki ratios finite
-    row[pm.V_HP_FACTOR] = 1.0
+    row[pm.V_HP_FACTOR], row[pm.V_HP_SPEED] = 1.0, np.inf  # no high-power stage
     if vehicle.distributor.brake_position == "R":
         row[pm.V_HP_FACTOR] = vehicle.distributor.high_power_factor
         row[pm.V_HP_SPEED] = vehicle.distributor.high_power_speed

@@ -121,7 +121,8 @@ def forces_kernel(
 
     Fills the buffers with the coupling forces (n − 1) [N], brake forces (n) [N, magnitude],
     cylinder pressures (n) [Pa], gravity forces (n) [N, positive = retarding], the adhesion
-    used by the friction brake F/(m g) and the available adhesion μ_i (NaN without WSP) [-]
+    used by the friction brake as its force F [N] (:func:`evaluate_samples` divides by m g)
+    and the available adhesion μ_i [-] (not written without WSP: NaN from the buffers)
     (:mod:`brakewave.physics.adhesion`). Parameter
     rows are addressed by index (no array views in the compiled inner loop). The parameter
     arrays are those of :attr:`brakewave.assembly.Problem.model`; :func:`evaluate_forces` is
@@ -159,17 +160,14 @@ def forces_kernel(
             law,
             k,
         )
-        weight = veh[i, V_MASS] * GRAVITY
-        if veh[i, V_WSP_UTIL] > 0.0 and wsp:
+        if wsp and veh[i, V_WSP_UTIL] > 0.0:
             mu = available_adhesion(t, veh[i, V_ADH_DT], adh, i, veh[i, V_ADH_MEAN])
             mu *= section_factor(
                 position - veh[i, V_OFFSET], veh, i, V_ADH_SECTIONS, V_ADH_SECTION, SECTION_WIDTH
             )
-            demand = min(demand, y[4 * n + 2 + i], mu * weight)
-            available_out[i] = mu
-        else:
-            available_out[i] = np.nan
-        used_out[i] = demand / weight
+            demand = min(demand, y[4 * n + 2 + i], mu * veh[i, V_MASS] * GRAVITY)
+            available_out[i] = mu  # (left at NaN, its initial value, without WSP)
+        used_out[i] = demand
         brake_out[i] = demand
         if veh[i, V_MG_FORCE] > 0.0:
             mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
@@ -320,14 +318,14 @@ def holding_margin(i, n, out, veh):
 @njit(cache=True, error_model="numpy")
 def force_buffers(n):
     """Empty force buffers ``(coupling, brake, pressure, gravity, used, available)`` for a
-    train of ``n``."""
+    train of ``n`` (``available`` starts at NaN: it is written only for vehicles with WSP)."""
     return (
         np.zeros(max(n - 1, 1)),
         np.zeros(n),
         np.zeros(n),
         np.zeros(n),
         np.zeros(n),
-        np.zeros(n),
+        np.full(n, np.nan),
     )
 
 
@@ -346,6 +344,7 @@ def evaluate_samples(t, y, stuck, direction, n, model):
     gravity = np.zeros((nt, n))
     dydt = np.zeros((1, y.shape[1]))
     out = force_buffers(n)
+    veh_mass = model[0][:, V_MASS]
     for k in range(nt):
         train_rhs(t[k], y[k], n, stuck[k], direction[k], model, dydt, 0, out)
         acceleration[k] = dydt[0, n : 2 * n]
@@ -353,6 +352,6 @@ def evaluate_samples(t, y, stuck, direction, n, model):
         brake[k] = out[1]
         pressure[k] = out[2]
         gravity[k] = out[3]
-        used[k] = out[4]
+        used[k] = out[4] / (veh_mass * GRAVITY)
         available[k] = out[5]
     return acceleration, coupling[:, : n - 1], brake, pressure, gravity, used, available
