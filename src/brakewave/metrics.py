@@ -74,9 +74,10 @@ def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
 
 
 def _position_at(raw: RawSolution, time: float, n: int) -> np.ndarray:
-    """Positions of all vehicles at ``time`` [m], interpolated between output samples."""
-    positions = vehicle_positions(raw.y, n)
-    return np.array([np.interp(time, raw.t, positions[:, i]) for i in range(n)])
+    """Positions of all vehicles at ``time`` [m], interpolated between output samples (the
+    front position and the deflections are interpolated; the positions are linear in them)."""
+    row = np.array([np.interp(time, raw.t, raw.y[:, c]) for c in range(n)])
+    return vehicle_positions(row[None, :], n)[0]
 
 
 def _peaks(raw: RawSolution, coupling_force: np.ndarray) -> np.ndarray:

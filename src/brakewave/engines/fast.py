@@ -29,6 +29,7 @@ from brakewave.engines.peaks import (
     TENSION_TIME,
     record_peak,
 )
+from brakewave.numerics.compile import FASTMATH
 from brakewave.numerics.dopri import (
     A,
     C,
@@ -57,7 +58,7 @@ _PEAK_BISECTIONS = 20
 """Enough for a peak: near an extremum the force error is quadratic in the time error."""
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _zero_crossing(coef, index, sign):
     """θ ∈ (0, 1] of the first zero of ``sign · y_index(θ)`` on the dense output (bisection;
     the value is positive at θ = 0 and not positive at θ = 1)."""
@@ -71,7 +72,7 @@ def _zero_crossing(coef, index, sign):
     return hi
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _first_stop(n, y1, coef, stuck, direction):
     """Index and θ of the earliest vehicle whose speed crossed zero in the step (−1 if none)."""
     first, theta = -1, 2.0
@@ -83,7 +84,7 @@ def _first_stop(n, y1, coef, stuck, direction):
     return first, theta
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _margin_at(theta, t, h, coef, i, n, model, ym, out):
     """Holding margin of stuck vehicle i at θ of the step, from the dense output."""
     for c in range(ym.shape[0]):
@@ -92,7 +93,7 @@ def _margin_at(theta, t, h, coef, i, n, model, ym, out):
     return holding_margin(i, n, out, model[0])[1]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _first_release(t, h, coef, n, stuck, model, ym, out):
     """Index and θ of the earliest stuck vehicle whose brake stops holding it within the step
     (−1 if none). ``out`` holds the forces at the end of the step, and does again on return."""
@@ -113,7 +114,7 @@ def _first_release(t, h, coef, n, stuck, model, ym, out):
     return first, theta
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _release_held(n, stuck, direction, out, veh):
     """Free the stuck vehicles whose brake cannot hold them; True if any changed."""
     changed = False
@@ -127,7 +128,7 @@ def _release_held(n, stuck, direction, out, veh):
     return changed
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, peaks):
     """Peaks between the ends of a step: where a coupling's deflection rate changes sign
     within the step, its deflection is extreme; locate that instant on the dense output and
@@ -150,13 +151,13 @@ def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, peaks):
         record_peak(peaks, j, force, t + lo * h)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _end_step_peaks(t, n, out, peaks):
     for j in range(n - 1):
         record_peak(peaks, j, out[0][j], t)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _attempt(
     t,
     h,
@@ -210,7 +211,7 @@ def _attempt(
     return error_norm(y, y1, err, atol, rtol), worst
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _grow(times, states, stucks, directions):
     """The output sample arrays, doubled in length (the first rows copied)."""
     size = 2 * times.shape[0]
@@ -226,7 +227,7 @@ def _grow(times, states, stucks, directions):
     return grown_times, grown_states, grown_stucks, grown_directions
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def integrate(
     y0,
     t0,

@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from brakewave.numerics.compile import FASTMATH
+
 __all__ = [
     "COMPRESSION",
     "COMPRESSION_TIME",
@@ -21,7 +23,7 @@ __all__ = [
 COMPRESSION, COMPRESSION_TIME, TENSION, TENSION_TIME = range(4)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def record_peak(peaks, j, force, when):
     """Raise coupling j's compression or tension peak to ``force`` [N] found at ``when`` [s]."""
     if force > peaks[COMPRESSION, j]:

@@ -13,6 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from brakewave.numerics.compile import FASTMATH
+
 __all__ = [
     "A",
     "B",
@@ -61,7 +63,7 @@ BETA = 0.04
 """PI controller constants (Hairer et al. §IV.2, as in their DOPRI5 code)."""
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def error_norm(y0, y1, err, atol, rtol):
     """RMS of the error estimate ``err`` scaled by ``atol + rtol·max(|y0|, |y1|)``."""
     total = 0.0
@@ -73,7 +75,7 @@ def error_norm(y0, y1, err, atol, rtol):
     return np.sqrt(total / m)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def next_step_factor(err, previous_err, accepted):
     """Factor h_new / h of the PI controller for error norm ``err`` (≤ 1 accepted).
 
@@ -90,7 +92,7 @@ def next_step_factor(err, previous_err, accepted):
     return 1.0 / min(1.0 / MIN_FACTOR, fac / SAFETY)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def dense_coefficients(y0, y1, k, h, out):
     """Coefficients of the continuous extension over one step; ``k`` holds the 7 stages as
     rows, ``out`` is a (5, m) array filled in place."""
@@ -108,7 +110,7 @@ def dense_coefficients(y0, y1, k, h, out):
         out[4, i] = h * acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def dense_eval(coef, theta, i):
     """Component ``i`` of the dense output at ``theta`` = (t − t_0)/h ∈ [0, 1]."""
     t1 = 1.0 - theta

@@ -17,6 +17,7 @@ from __future__ import annotations
 from numba import njit
 
 from brakewave.components import Davis, NoResistance, Specific
+from brakewave.numerics.compile import FASTMATH
 
 __all__ = ["GRAVITY", "resistance_coefficients", "running_resistance"]
 
@@ -48,7 +49,7 @@ def resistance_coefficients(law, mass: float) -> tuple[float, float, float, floa
     return _LAWS[law.law](law, mass)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def running_resistance(speed, a, b, c, headwind):
     """Running resistance R [N] at ``speed`` [m/s] ≥ 0: ``a + b·v + c·(v + Δv)²``."""
     w = speed + headwind
