@@ -24,6 +24,7 @@ from brakewave.physics.brakes import (
     filling_table,
     friction_law,
     max_pressure,
+    table_columns,
 )
 from brakewave.physics.commands import Rates, Target, pressure_path, service_target
 from brakewave.physics.resistance import GRAVITY, resistance_coefficients
@@ -204,18 +205,28 @@ def _put_curve(row: FloatArray, count_column: int, first_column: int, curve) -> 
 
 
 def _track_brakes(scenario: Scenario, veh: FloatArray, emergency_starts: FloatArray) -> None:
-    """Fill the magnetic-track-brake columns: acting from the vehicle's emergency start plus
-    the lowering delay, if the run starts at or above the activation speed."""
+    """Fill the rail-brake columns: acting from the vehicle's emergency start plus the
+    lowering delay, if the run starts at or above the activation speed. A magnetic track
+    brake is ``n · F_attraction · μ_Mg(v)``, an eddy-current brake ``1 · F_ECB(v)``: the
+    kernel's law force × curve(v) holds both (a vehicle has one or the other)."""
     for i, vehicle in enumerate(scenario.train.vehicles):
-        mg = vehicle.track_brake
-        if mg is None or scenario.initial_speed < mg.activation_speed:
+        mg, ecb = vehicle.track_brake, vehicle.eddy_current_brake
+        brake = mg if mg is not None else ecb
+        if brake is None or scenario.initial_speed < brake.activation_speed:
             continue
         if not np.isfinite(emergency_starts[i]):
             continue
-        veh[i, pm.V_MG_FORCE] = mg.magnet_count * mg.attraction_force
-        veh[i, pm.V_MG_START] = emergency_starts[i] + mg.delay
-        veh[i, pm.V_MG_RELEASE] = mg.release_speed
-        _put_curve(veh[i], pm.V_MG_COUNT, pm.V_MG_CURVE, mg.friction)
+        veh[i, pm.V_MG_START] = emergency_starts[i] + brake.delay
+        veh[i, pm.V_MG_RELEASE] = brake.release_speed
+        if mg is not None:
+            veh[i, pm.V_MG_FORCE] = mg.magnet_count * mg.attraction_force
+            _put_curve(veh[i], pm.V_MG_COUNT, pm.V_MG_CURVE, mg.friction)
+        else:
+            veh[i, pm.V_MG_FORCE] = 1.0
+            veh[i, pm.V_MG_COUNT] = len(ecb.speed)
+            veh[i, pm.V_MG_CURVE : pm.V_MG_CURVE + 2 * pm.CURVE_WIDTH] = table_columns(
+                ecb.speed, ecb.force
+            )
 
 
 def _emergency_starts(scenario: Scenario) -> FloatArray:
@@ -290,8 +301,15 @@ def _adhesion(scenario: Scenario, veh: FloatArray) -> tuple[FloatArray, bool]:
     n = len(scenario.train.vehicles)
     if adhesion is None or all(v.wsp is None for v in scenario.train.vehicles):
         return np.ones((n, 2)), False
-    dt, table = fluctuation_table(
-        n, scenario.seed, adhesion.scatter, adhesion.correlation_time, scenario.solver.max_time
+    along_track = adhesion.correlation_distance is not None
+    if along_track:  # from behind the last vehicle to the farthest the front can run
+        origin = -float(veh[:, pm.V_OFFSET].max()) - adhesion.correlation_distance
+        extent = scenario.initial_speed * scenario.solver.max_time - origin
+        correlation = adhesion.correlation_distance
+    else:
+        origin, extent, correlation = 0.0, scenario.solver.max_time, adhesion.correlation_time
+    step, table = fluctuation_table(
+        n, scenario.seed, adhesion.scatter, correlation, extent, along_track=along_track
     )
     sections = adhesion.sections
     for i, vehicle in enumerate(scenario.train.vehicles):
@@ -300,7 +318,12 @@ def _adhesion(scenario: Scenario, veh: FloatArray) -> tuple[FloatArray, bool]:
         veh[i, pm.V_WSP_UTIL] = vehicle.wsp.utilisation
         veh[i, pm.V_WSP_TAU] = vehicle.wsp.response_time
         veh[i, pm.V_ADH_MEAN] = adhesion.mean
-        veh[i, pm.V_ADH_DT] = dt
+        if along_track:
+            veh[i, pm.V_ADH_DT] = 0.0
+            veh[i, pm.V_ADH_DX] = step
+            veh[i, pm.V_ADH_X0] = origin
+        else:
+            veh[i, pm.V_ADH_DT] = step
         veh[i, pm.V_ADH_SECTIONS] = len(sections)
         for k, section in enumerate(sections):
             veh[i, pm.V_ADH_SECTION + k] = section.start
@@ -374,9 +397,10 @@ def _corners(veh, fill_t, fill_f, fill_n, adh=None) -> FloatArray:
     onset = brake_onset_times(veh, fill_t, fill_f, fill_n)
     track = veh[veh[:, pm.V_MG_FORCE] > 0.0, pm.V_MG_START]
     grid = np.zeros(0)
-    if adh is not None:  # the adhesion samples, linear between them
+    if adh is not None:  # the adhesion samples in time, linear between them
         dt = veh[veh[:, pm.V_WSP_UTIL] > 0.0, pm.V_ADH_DT][0]
-        grid = dt * np.arange(adh.shape[1])
+        if dt > 0.0:  # (a field along the track has its kinks at places, not times)
+            grid = dt * np.arange(adh.shape[1])
     return np.unique(np.concatenate([*times, onset[np.isfinite(onset)], track, grid]))
 
 

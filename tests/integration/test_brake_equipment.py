@@ -14,6 +14,7 @@ CASES = (
     "coaches-10x40t-block",
     "freight-loco-20x90t-G",
     "coaches-10x30t-mg",
+    "coaches-10x30t-ecb",
     "coaches-10x30t-pad-curve",
     "coaches-10x40t-block-R",
 )

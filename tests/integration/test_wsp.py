@@ -9,6 +9,7 @@ from numpy.testing import assert_allclose
 
 import brakewave as bw
 from brakewave.assembly import assemble
+from brakewave.io import parse_scenario
 from brakewave.physics import motion as pm
 from brakewave.physics.adhesion import fluctuation_table
 
@@ -26,7 +27,7 @@ def wsp_run(wsp_scenario):
 def test_the_fluctuation_is_an_ornstein_uhlenbeck_process():
     """Mean 1, relative std = scatter, autocorrelation e^(−1) at one correlation time; the
     tolerances are a few standard errors of 50 independent streams of 4000 samples."""
-    dt, table = fluctuation_table(50, seed=3, scatter=0.1, correlation_time=1.0, t_end=1000.0)
+    dt, table = fluctuation_table(50, seed=3, scatter=0.1, correlation=1.0, extent=1000.0)
     eps = table - 1.0
     assert_allclose(eps.mean(), 0.0, atol=0.005)
     assert_allclose(eps.std(), 0.1, rtol=0.05)
@@ -89,3 +90,66 @@ def test_without_wsp_nothing_changes():
     assert p.y0.size == pm.state_size(p.n)
     r = bw.simulate(bw.load_scenario("coaches-10x30t"))
     assert np.all(np.isnan(r.adhesion_available)) and r.summary()["slide_events"] == 0
+
+
+@pytest.fixture(scope="module")
+def track_run():
+    return bw.simulate(bw.load_scenario("coaches-10x30t-wsp-track"))
+
+
+def test_the_track_field_is_an_ornstein_uhlenbeck_process_in_distance():
+    """Along the track: one field (every row the same), std = scatter, autocorrelation e^(−1)
+    at one correlation distance (a few standard errors of 40,000 samples)."""
+    dx, table = fluctuation_table(
+        3, seed=5, scatter=0.1, correlation=50.0, extent=500_000.0, along_track=True
+    )
+    assert dx == 12.5
+    assert np.array_equal(table[0], table[1]) and np.array_equal(table[0], table[2])
+    eps = table[0] - 1.0
+    assert_allclose(eps.std(), 0.1, rtol=0.05)
+    lag = round(50.0 / dx)
+    assert_allclose(np.corrcoef(eps[:-lag], eps[lag:])[0, 1], np.exp(-1.0), atol=0.03)
+
+
+def test_every_vehicle_meets_the_same_rail(track_run):
+    """With a correlation distance, the adhesion is a property of the place: every coach finds
+    at each point of the track the same field μ(x) = μ_mean · (1 + ε(x)), the last one later
+    than the first, while at the same instant the two see different values."""
+    run = track_run
+    problem = assemble(run.scenario)
+    offsets = problem.veh[:, pm.V_OFFSET]  # centres behind the train's front
+    step, origin = problem.veh[0, pm.V_ADH_DX], problem.veh[0, pm.V_ADH_X0]
+    grid = origin + step * np.arange(problem.adh.shape[1])
+    place = run.position - offsets[None, :]
+    for i in range(run.n_vehicles):
+        expected = 0.12 * np.interp(place[:, i], grid, problem.adh[0])
+        # The same formula from the output positions: rounding only.
+        assert_allclose(run.adhesion_available[:, i], expected, rtol=1e-9)
+    assert np.std(run.adhesion_available[:, 0]) > 0.5 * 0.15 * 0.12  # it does fluctuate
+    moving = run.speed[:, -1] > 1.0
+    same_time = np.abs(run.adhesion_available[moving, 0] - run.adhesion_available[moving, -1])
+    assert np.median(same_time) > 1e-3
+    assert run.provenance["seed"] == 1
+
+
+def test_the_track_field_run_balances_and_repeats(track_run):
+    assert abs(track_run.metrics.energy["residual"]) < 1e-6
+    again = bw.simulate(bw.load_scenario("coaches-10x30t-wsp-track"))
+    assert np.array_equal(again.brake_force, track_run.brake_force)
+
+
+def test_one_correlation_only():
+    text = """
+name = "both"
+initial_speed = "100 km/h"
+[track.adhesion]
+correlation_time = "1 s"
+correlation_distance = "50 m"
+[[train]]
+vehicle = "coach-26m-disc-wsp"
+count = 2
+"""
+    with pytest.raises(bw.ScenarioError) as excinfo:
+        parse_scenario(text, file="both.toml")
+    message = str(excinfo.value)
+    assert "both.toml" in message and "correlation_distance" in message

@@ -2,8 +2,10 @@
 
 The available adhesion of vehicle i is ``μ_i(t, x) = μ_mean · f(x) · (1 + ε_i(t))`` with a
 deterministic factor f(x) for degraded stretches of the track (wet rail, leaves) and a seeded
-random fluctuation ε_i of relative standard deviation ``scatter`` and correlation time
-``correlation_time`` (an Ornstein–Uhlenbeck process, independent per vehicle). Sources:
+random fluctuation ε_i of relative standard deviation ``scatter`` (an Ornstein–Uhlenbeck
+process): in time, with ``correlation_time``, independent per vehicle; or, with
+``correlation_distance``, a field ε(x) along the track that every vehicle meets as it passes
+(the rail's contamination), ``μ_i = μ_mean · f(x_i) · (1 + ε(x_i))``. Sources:
 physics.md §2.4 (dry 0.20–0.40, wet 0.10–0.20, leaves down to 0.01; braking design limit
 0.15 [U]). See :mod:`brakewave.physics.adhesion` for the WSP law.
 """
@@ -49,11 +51,30 @@ class Adhesion(Component):
         description="Relative standard deviation of the fluctuation [-]; choice.",
     )
     correlation_time: Time = Field(
-        1.0, gt=0.0, le=600.0, description="Correlation time of the fluctuation [s]; choice."
+        1.0,
+        gt=0.0,
+        le=600.0,
+        description="Correlation time of a fluctuation per vehicle [s]; choice.",
+    )
+    correlation_distance: Length | None = Field(
+        None,
+        gt=0.0,
+        le=10_000.0,
+        description="Correlation distance of a fluctuation along the track, the same for "
+        "every vehicle at the same place [m]; replaces correlation_time.",
     )
     sections: list[AdhesionSection] = Field(
         default_factory=list, max_length=8, description="Degraded (or better) stretches."
     )
+
+    @model_validator(mode="after")
+    def _one_correlation(self) -> Adhesion:
+        if self.correlation_distance is not None and "correlation_time" in self.model_fields_set:
+            raise ValueError(
+                "give either correlation_time (a fluctuation per vehicle in time) or "
+                "correlation_distance (a fluctuation along the track), not both"
+            )
+        return self
 
 
 class WheelSlideProtection(Component):

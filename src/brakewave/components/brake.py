@@ -32,6 +32,7 @@ __all__ = [
     "BrakeEquipment",
     "DiscBrake",
     "Distributor",
+    "EddyCurrentBrake",
     "FillingTable",
     "FrictionCurve",
     "KarwatzkiFriction",
@@ -440,6 +441,76 @@ class TrackBrake(Component):
     release_speed: quantity("m/s") = Field(
         0.0, ge=0.0, description="Lifted below this speed [m/s] (0: acts to standstill)."
     )
+
+
+def _FORCE(value: object) -> float:
+    from brakewave.units import UnitParseError, to_si
+
+    try:
+        return to_si(value, "N")
+    except UnitParseError as exc:
+        raise ValueError(str(exc)) from None
+
+
+class EddyCurrentBrake(Component):
+    """Linear eddy-current brake (WB/ECB): magnets held a few mm above the rail induce eddy
+    currents whose field brakes the vehicle without contact, independent of wheel–rail
+    adhesion (physics.md §2.3). Retarding force ``F = F_ECB(v)`` from a table against speed
+    (linear between points, constant beyond): it vanishes at standstill, rises steeply and is
+    fairly flat at high speed.
+
+    Like the track brake it acts with an emergency command: lowered ``delay`` after the
+    command reaches the vehicle's distributor when the run starts at or above
+    ``activation_speed``, and switched off below ``release_speed``, where the friction brakes
+    take over (ICE 3: 50 km/h, physics.md §2.3 [C]).
+
+    Default curve, per vehicle with two braked bogies: 2 × the physics.md §2.3 values per
+    bogie of the ICE 3 (about 200–220 kN at 300 km/h for four bogies, 35–40 kN at 50 km/h
+    [S]): 105 kN at 300 km/h and 19 kN at 50 km/h; 60 kN at 100 km/h and 100 kN at 200 km/h
+    in between are a choice that follows the source's "peaks and is fairly flat".
+    """
+
+    speed: Annotated[list[float], Field(min_length=2, max_length=MAX_CURVE_POINTS)] = Field(
+        [0.0, 50 / 3.6, 100 / 3.6, 200 / 3.6, 300 / 3.6],
+        description="Speeds [m/s], strictly increasing ('km/h' strings accepted).",
+    )
+    force: Annotated[list[float], Field(min_length=2, max_length=MAX_CURVE_POINTS)] = Field(
+        [0.0, 19.0e3, 60.0e3, 100.0e3, 105.0e3],
+        description="Retarding force at those speeds [N] ('kN' strings accepted), each 0 … 500 kN.",
+    )
+    delay: Time = Field(
+        1.0, ge=0.0, le=10.0, description="Lowering and excitation time after the command [s]."
+    )
+    activation_speed: quantity("m/s") = Field(
+        0.0, ge=0.0, description="Switched on only at or above this initial speed [m/s]."
+    )
+    release_speed: quantity("m/s") = Field(
+        50 / 3.6,
+        ge=0.0,
+        description="Switched off below this speed [m/s]; 50 km/h, the ICE 3's hand-over to "
+        "the friction brakes (physics.md §2.3 [C]).",
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _units(cls, data: object) -> object:
+        if isinstance(data, dict):
+            data = dict(data)
+            if isinstance(data.get("speed"), list):
+                data["speed"] = [_SPEED(v) for v in data["speed"]]
+            if isinstance(data.get("force"), list):
+                data["force"] = [_FORCE(v) for v in data["force"]]
+        return data
+
+    @model_validator(mode="after")
+    def _check(self) -> EddyCurrentBrake:
+        if len(self.speed) != len(self.force):
+            raise ValueError("'speed' and 'force' must have the same length")
+        if any(b <= a for a, b in zip(self.speed, self.speed[1:], strict=False)):
+            raise ValueError("curve speeds must increase strictly")
+        if any(not 0.0 <= f <= 5.0e5 for f in self.force):
+            raise ValueError("eddy-current brake forces must lie in 0 … 500 kN")
+        return self
 
 
 BrakeEquipment = DiscBrake | BlockBrake

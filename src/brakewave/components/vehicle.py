@@ -2,11 +2,17 @@
 
 from __future__ import annotations
 
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 from brakewave.components.adhesion import WheelSlideProtection
 from brakewave.components.base import Component, Fraction, Length, Mass
-from brakewave.components.brake import BrakeEquipment, DiscBrake, Distributor, TrackBrake
+from brakewave.components.brake import (
+    BrakeEquipment,
+    DiscBrake,
+    Distributor,
+    EddyCurrentBrake,
+    TrackBrake,
+)
 from brakewave.components.resistance import NoResistance, Resistance
 
 __all__ = ["Vehicle"]
@@ -50,6 +56,11 @@ class Vehicle(Component):
     track_brake: TrackBrake | None = Field(
         None, description="Magnetic track brake, acting with emergency commands."
     )
+    eddy_current_brake: EddyCurrentBrake | None = Field(
+        None,
+        description="Linear eddy-current brake, acting with emergency commands (not together "
+        "with a track brake: both sit between the wheels of the bogie).",
+    )
     resistance: Resistance = Field(default_factory=NoResistance)
     coupling: str = Field(
         "uic-buffers-110mm-screw-coupling",
@@ -61,6 +72,14 @@ class Vehicle(Component):
     def _no_brake(cls, value: object) -> object:
         """``brake = "none"`` (files have no null) is an unbraked vehicle."""
         return None if value == "none" else value
+
+    @model_validator(mode="after")
+    def _one_rail_brake(self) -> Vehicle:
+        if self.track_brake is not None and self.eddy_current_brake is not None:
+            raise ValueError(
+                "a vehicle has either a track_brake or an eddy_current_brake, not both"
+            )
+        return self
 
     @property
     def mass_total(self) -> float:

@@ -31,6 +31,7 @@ import numpy as np
 from numba import njit
 
 from brakewave.components.brake import MAX_CURVE_POINTS
+from brakewave.numerics.compile import FASTMATH
 from brakewave.physics.adhesion import available_adhesion, section_factor
 from brakewave.physics.brakes import (
     CONSTANT,
@@ -72,7 +73,9 @@ SECTION_WIDTH = 8
 V_ADH_SECTION = V_WSP_UTIL + 5  # section starts, ends, factors (SECTION_WIDTH each)
 V_HP_FACTOR = V_ADH_SECTION + 3 * SECTION_WIDTH  # position R: pressure factor (1: none)
 V_HP_SPEED = V_HP_FACTOR + 1  # … above this speed
-N_VEHICLE_PARAMS = V_HP_SPEED + 1
+V_ADH_DX = V_HP_SPEED + 1  # adhesion field along the track: grid step [m] (0: in time)
+V_ADH_X0 = V_ADH_DX + 1  # … and the track position of its first sample [m]
+N_VEHICLE_PARAMS = V_ADH_X0 + 1
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -82,13 +85,13 @@ def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
     return states[:, :1] + np.concatenate([np.zeros((states.shape[0], 1)), deflections], axis=1)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def state_size(n, wsp=False):
     """Length of the state vector of a train of ``n`` vehicles (n more with WSP limits)."""
     return 5 * n + 2 if wsp else 4 * n + 2
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def _gradient_at(position, profile_x, profile_g):
     """Gradient [-] at ``position`` [m] of a step profile (first section extends backwards)."""
     k = 0
@@ -97,7 +100,7 @@ def _gradient_at(position, profile_x, profile_g):
     return profile_g[k]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def forces_kernel(
     t,
     y,
@@ -161,10 +164,14 @@ def forces_kernel(
             k,
         )
         if wsp and veh[i, V_WSP_UTIL] > 0.0:
-            mu = available_adhesion(t, veh[i, V_ADH_DT], adh, i, veh[i, V_ADH_MEAN])
-            mu *= section_factor(
-                position - veh[i, V_OFFSET], veh, i, V_ADH_SECTIONS, V_ADH_SECTION, SECTION_WIDTH
-            )
+            place = position - veh[i, V_OFFSET]  # track position of the vehicle's centre
+            if veh[i, V_ADH_DX] > 0.0:  # a field along the track
+                mu = available_adhesion(
+                    place - veh[i, V_ADH_X0], veh[i, V_ADH_DX], adh, i, veh[i, V_ADH_MEAN]
+                )
+            else:
+                mu = available_adhesion(t, veh[i, V_ADH_DT], adh, i, veh[i, V_ADH_MEAN])
+            mu *= section_factor(place, veh, i, V_ADH_SECTIONS, V_ADH_SECTION, SECTION_WIDTH)
             demand = min(demand, y[4 * n + 2 + i], mu * veh[i, V_MASS] * GRAVITY)
             available_out[i] = mu  # (left at NaN, its initial value, without WSP)
         used_out[i] = demand
@@ -181,7 +188,7 @@ def forces_kernel(
         gravity_out[i] = veh[i, V_MASS] * GRAVITY * grade
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def rhs_kernel(
     t,
     y,
@@ -270,7 +277,7 @@ def rhs_kernel(
             dydt[stage, 4 * n + 2 + i] = rate
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def evaluate_forces(t, y, n, model, out):
     """:func:`forces_kernel` with the parameter arrays as the tuple ``model`` =
     ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)``
@@ -284,7 +291,7 @@ def evaluate_forces(t, y, n, model, out):
     )  # fmt: skip
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
     """:func:`rhs_kernel` with the tuples of :func:`evaluate_forces`."""
     veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh = model
@@ -295,7 +302,7 @@ def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
     )  # fmt: skip
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def holding_margin(i, n, out, veh):
     """Net force on vehicle i at standstill other than its brake and running resistance [N]
     (positive forward), and whether these can hold it: returns (net force, F_f + R(0) −
@@ -315,7 +322,7 @@ def holding_margin(i, n, out, veh):
     return net, brake_out[i] + at_rest - abs(net)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def force_buffers(n):
     """Empty force buffers ``(coupling, brake, pressure, gravity, used, available)`` for a
     train of ``n`` (``available`` starts at NaN: it is written only for vehicles with WSP)."""
@@ -329,7 +336,7 @@ def force_buffers(n):
     )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def evaluate_samples(t, y, stuck, direction, n, model):
     """Accelerations, coupling forces, brake forces, cylinder pressures, gravity forces, and
     the adhesion used and available at each output sample (rows of ``y``), from the same
