@@ -258,13 +258,18 @@ class FrictionCurve(Component):
         return self
 
 
-def _SPEED(value: object) -> float:
+def _in_si(value: object, unit: str) -> float:
+    """``value`` (a number or a string with a unit) in SI ``unit``; a ValueError otherwise."""
     from brakewave.units import UnitParseError, to_si
 
     try:
-        return to_si(value, "m/s")
+        return to_si(value, unit)
     except UnitParseError as exc:
         raise ValueError(str(exc)) from None
+
+
+def _SPEED(value: object) -> float:
+    return _in_si(value, "m/s")
 
 
 class _CylinderAndRigging(Component):
@@ -443,15 +448,6 @@ class TrackBrake(Component):
     )
 
 
-def _FORCE(value: object) -> float:
-    from brakewave.units import UnitParseError, to_si
-
-    try:
-        return to_si(value, "N")
-    except UnitParseError as exc:
-        raise ValueError(str(exc)) from None
-
-
 class EddyCurrentBrake(Component):
     """Linear eddy-current brake (WB/ECB): magnets held a few mm above the rail induce eddy
     currents whose field brakes the vehicle without contact, independent of wheel–rail
@@ -499,7 +495,7 @@ class EddyCurrentBrake(Component):
             if isinstance(data.get("speed"), list):
                 data["speed"] = [_SPEED(v) for v in data["speed"]]
             if isinstance(data.get("force"), list):
-                data["force"] = [_FORCE(v) for v in data["force"]]
+                data["force"] = [_in_si(v, "N") for v in data["force"]]
         return data
 
     @model_validator(mode="after")
