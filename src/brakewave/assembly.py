@@ -18,7 +18,6 @@ from brakewave.physics.adhesion import fluctuation_table
 from brakewave.physics.brakes import (
     brake_gain,
     brake_onset_times,
-    curve_columns,
     cylinder_area,
     element_gain,
     filling_table,
@@ -191,7 +190,8 @@ def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool
         row[pm.V_LAW], row[pm.V_FRICTION] = law, k1
         row[pm.V_K2], row[pm.V_K3], row[pm.V_K4], row[pm.V_K5] = k2, k3, k4, k5
         if brake.kind == "disc" and brake.pad_friction_curve is not None:
-            _put_curve(row, pm.V_CURVE_COUNT, pm.V_CURVE, brake.pad_friction_curve)
+            curve = brake.pad_friction_curve
+            _put_curve(row, pm.V_CURVE_COUNT, pm.V_CURVE, curve.speed, curve.friction)
     if resistance:
         a, b, c, dv = resistance_coefficients(vehicle.resistance, mass)
         row[pm.V_RES_A], row[pm.V_RES_B], row[pm.V_RES_C], row[pm.V_RES_DV] = a, b, c, dv
@@ -199,9 +199,10 @@ def _vehicle_row(vehicle: Vehicle, start: float, offset: float, resistance: bool
     return row
 
 
-def _put_curve(row: FloatArray, count_column: int, first_column: int, curve) -> None:
-    row[count_column] = len(curve.speed)
-    row[first_column : first_column + 2 * pm.CURVE_WIDTH] = curve_columns(curve)
+def _put_curve(row: FloatArray, count_column: int, first_column: int, speeds, values) -> None:
+    """A table against speed into a vehicle row (:func:`brakewave.physics.brakes.curve_value`)."""
+    row[count_column] = len(speeds)
+    row[first_column : first_column + 2 * pm.CURVE_WIDTH] = table_columns(speeds, values)
 
 
 def _track_brakes(scenario: Scenario, veh: FloatArray, emergency_starts: FloatArray) -> None:
@@ -220,13 +221,12 @@ def _track_brakes(scenario: Scenario, veh: FloatArray, emergency_starts: FloatAr
         veh[i, pm.V_MG_RELEASE] = brake.release_speed
         if mg is not None:
             veh[i, pm.V_MG_FORCE] = mg.magnet_count * mg.attraction_force
-            _put_curve(veh[i], pm.V_MG_COUNT, pm.V_MG_CURVE, mg.friction)
+            _put_curve(
+                veh[i], pm.V_MG_COUNT, pm.V_MG_CURVE, mg.friction.speed, mg.friction.friction
+            )
         else:
             veh[i, pm.V_MG_FORCE] = 1.0
-            veh[i, pm.V_MG_COUNT] = len(ecb.speed)
-            veh[i, pm.V_MG_CURVE : pm.V_MG_CURVE + 2 * pm.CURVE_WIDTH] = table_columns(
-                ecb.speed, ecb.force
-            )
+            _put_curve(veh[i], pm.V_MG_COUNT, pm.V_MG_CURVE, ecb.speed, ecb.force)
 
 
 def _emergency_starts(scenario: Scenario) -> FloatArray:

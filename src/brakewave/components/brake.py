@@ -9,6 +9,7 @@ explained in ``docs/model.md``.
 
 from __future__ import annotations
 
+from itertools import pairwise
 from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
@@ -249,13 +250,18 @@ class FrictionCurve(Component):
 
     @model_validator(mode="after")
     def _check(self) -> FrictionCurve:
-        if len(self.speed) != len(self.friction):
-            raise ValueError("'speed' and 'friction' must have the same length")
-        if any(b <= a for a, b in zip(self.speed, self.speed[1:], strict=False)):
-            raise ValueError("curve speeds must increase strictly")
+        _check_table(self.speed, self.friction, "friction")
         if any(not 0.0 < mu <= 1.0 for mu in self.friction):
             raise ValueError("friction coefficients must lie in (0, 1]")
         return self
+
+
+def _check_table(speeds: list[float], values: list[float], name: str) -> None:
+    """A table against speed: as many values as speeds, the speeds strictly increasing."""
+    if len(speeds) != len(values):
+        raise ValueError(f"'speed' and '{name}' must have the same length")
+    if any(b <= a for a, b in pairwise(speeds)):
+        raise ValueError("curve speeds must increase strictly")
 
 
 def _in_si(value: object, unit: str) -> float:
@@ -500,10 +506,7 @@ class EddyCurrentBrake(Component):
 
     @model_validator(mode="after")
     def _check(self) -> EddyCurrentBrake:
-        if len(self.speed) != len(self.force):
-            raise ValueError("'speed' and 'force' must have the same length")
-        if any(b <= a for a, b in zip(self.speed, self.speed[1:], strict=False)):
-            raise ValueError("curve speeds must increase strictly")
+        _check_table(self.speed, self.force, "force")
         if any(not 0.0 <= f <= 5.0e5 for f in self.force):
             raise ValueError("eddy-current brake forces must lie in 0 … 500 kN")
         return self
