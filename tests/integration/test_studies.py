@@ -13,6 +13,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+import brakewave
 from brakewave.studies import parse_study, run_study
 
 TEXT = """
@@ -79,17 +80,24 @@ def test_dask_local_cluster(tmp_path, reference) -> None:
 def test_resume_after_kill_recomputes_nothing(tmp_path) -> None:
     path, study = _study(tmp_path, samples=60, chunk=5)  # 120 variants, 24 chunks
     out = tmp_path / "out"
-    env = {**os.environ, "PYTHONPATH": str(Path(__file__).parents[2] / "src")}
+    # The child imports the very package under test (installed or a checkout), so it shares
+    # numba's on-disk cache with this process and does not compile the kernels afresh.
+    env = {**os.environ, "PYTHONPATH": str(Path(brakewave.__file__).parents[1])}
     command = [sys.executable, "-m", "brakewave.cli", "study", str(path), "-o", str(out)]
-    process = subprocess.Popen([*command, "--workers", "1"], env=env, stderr=subprocess.DEVNULL)
+    log = tmp_path / "stderr.txt"
+    with log.open("wb") as stderr:
+        process = subprocess.Popen([*command, "--workers", "1"], env=env, stderr=stderr)
     chunks = out / "chunks"
-    deadline = time.monotonic() + 60
+    deadline = time.monotonic() + 600  # generous: a cold compile cache alone takes a minute
     while len(list(chunks.glob("chunk-*.parquet"))) < 3 and time.monotonic() < deadline:
+        if process.poll() is not None:
+            break
         time.sleep(0.005)
     process.send_signal(signal.SIGKILL)
     process.wait()
     before = {p.name: p.stat().st_mtime_ns for p in chunks.glob("chunk-*.parquet")}
-    assert 3 <= len(before) < 24, "the run was not interrupted part-way"
+    printed = log.read_text(errors="replace")
+    assert 3 <= len(before) < 24, f"the run was not interrupted part-way; it printed {printed}"
     run = run_study(study, out, workers=1)
     assert run.reused == len(before) and run.computed == 24 - len(before)
     after = {p.name: p.stat().st_mtime_ns for p in chunks.glob("chunk-*.parquet")}
