@@ -72,7 +72,7 @@ def _zero_crossing(coef, index, sign):
     return hi
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _first_stop(n, y1, coef, stuck, direction):
     """Index and θ of the earliest vehicle whose speed crossed zero in the step (−1 if none)."""
     first, theta = -1, 2.0
@@ -93,7 +93,7 @@ def _margin_at(theta, t, h, coef, i, n, model, ym, out):
     return holding_margin(i, n, out, model[0])[1]
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _first_release(t, h, coef, n, stuck, model, ym, out):
     """Index and θ of the earliest stuck vehicle whose brake stops holding it within the step
     (−1 if none). ``out`` holds the forces at the end of the step, and does again on return."""
@@ -114,7 +114,7 @@ def _first_release(t, h, coef, n, stuck, model, ym, out):
     return first, theta
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _release_held(n, stuck, direction, out, veh):
     """Free the stuck vehicles whose brake cannot hold them; True if any changed."""
     changed = False
@@ -128,7 +128,7 @@ def _release_held(n, stuck, direction, out, veh):
     return changed
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, peaks):
     """Peaks between the ends of a step: where a coupling's deflection rate changes sign
     within the step, its deflection is extreme; locate that instant on the dense output and
@@ -151,7 +151,7 @@ def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, peaks):
         record_peak(peaks, j, force, t + lo * h)
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _end_step_peaks(t, n, out, peaks):
     for j in range(n - 1):
         record_peak(peaks, j, out[0][j], t)
@@ -220,11 +220,25 @@ def _grow(times, states, stucks, directions):
     grown_states = np.zeros((size, states.shape[1]))
     grown_stucks = np.zeros((size, stucks.shape[1]), np.int64)
     grown_directions = np.zeros((size, directions.shape[1]))
-    grown_times[:count] = times
-    grown_states[:count] = states
-    grown_stucks[:count] = stucks
-    grown_directions[:count] = directions
+    for r in range(count):  # explicit loops: slice assignment costs seconds of compilation
+        grown_times[r] = times[r]
+        for c in range(states.shape[1]):
+            grown_states[r, c] = states[r, c]
+        for c in range(stucks.shape[1]):
+            grown_stucks[r, c] = stucks[r, c]
+            grown_directions[r, c] = directions[r, c]
     return grown_times, grown_states, grown_stucks, grown_directions
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def _put_sample(times, states, stucks, directions, row, t, y, stuck, direction):
+    """Write one output sample into row ``row`` of the sample arrays."""
+    times[row] = t
+    for c in range(y.shape[0]):
+        states[row, c] = y[c]
+    for c in range(stuck.shape[0]):
+        stucks[row, c] = stuck[c]
+        directions[row, c] = direction[c]
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
@@ -256,11 +270,15 @@ def integrate(
     y = y0.copy()
     y1 = np.zeros(m)
     ym = np.zeros(m)
+    sample = np.zeros(m)
     err = np.zeros(m)
     coef = np.zeros((5, m))
     out = force_buffers(n)
     stuck = np.zeros(n, np.int64)
-    direction = np.where(y[n : 2 * n] < 0.0, -1.0, 1.0)
+    direction = np.ones(n)
+    for i in range(n):
+        if y[n + i] < 0.0:
+            direction[i] = -1.0
     peaks = np.zeros((4, max(n - 1, 1)))
     stop_time = np.full(n, np.nan)
     cap = 1024
@@ -270,20 +288,36 @@ def integrate(
     directions = np.zeros((cap, n))
 
     t = t0
-    train_rhs(t, y, n, stuck, direction, model, k, 0, out)
-    nfev = 1
-    _end_step_peaks(t, n, out, peaks)
-    times[0], states[0], stucks[0], directions[0] = t, y, stuck, direction
+    _put_sample(times, states, stucks, directions, 0, t, y, stuck, direction)
     n_out = 1
     next_out = t0 + output_step
     h = min(output_step, 1e-3)
     previous_err = 1e-4
-    accepted = rejected = nonfinite = 0
+    nfev = accepted = rejected = nonfinite = 0
     status = 1
     failure_component = -1
     corner = 0
     stalled = 0
-    while t < t_end:
+    fresh = True  # k[0] and ``out`` are to be evaluated at (t, y)
+    moved = True  # (t, y) is a new point: record its peaks, release vehicles it frees
+    while True:
+        # One call site of the right-hand side besides the stages (_attempt): each inlined
+        # copy costs seconds of compilation on a cold cache.
+        if fresh:
+            train_rhs(t, y, n, stuck, direction, model, k, 0, out)
+            nfev += 1
+            fresh = False
+        if moved:
+            _end_step_peaks(t, n, out, peaks)
+            if _release_held(n, stuck, direction, out, veh):
+                fresh = True
+                continue
+            moved = False
+            if stuck.sum() == n:
+                status = 0
+                break
+        if t >= t_end:
+            break
         if accepted + rejected >= max_steps:
             status = 2
             break
@@ -346,12 +380,14 @@ def integrate(
                 times, states, stucks, directions = _grow(times, states, stucks, directions)
             theta_out = (next_out - t) / h
             for i in range(m):
-                states[n_out, i] = dense_eval(coef, theta_out, i)
-            times[n_out] = next_out
-            stucks[n_out] = stuck
-            directions[n_out] = direction
+                sample[i] = dense_eval(coef, theta_out, i)
+            _put_sample(
+                times, states, stucks, directions, n_out, next_out, sample, stuck, direction
+            )
             n_out += 1
             next_out = t0 + n_out * output_step
+        t = t_new
+        moved = True
         if event:
             for i in range(m):
                 y[i] = dense_eval(coef, theta, i)
@@ -359,52 +395,34 @@ def integrate(
                 y[n + first] = 0.0
                 stuck[first] = 1
                 stop_time[first] = t_new
-            t = t_new
-            train_rhs(t, y, n, stuck, direction, model, k, 0, out)
-            nfev += 1
+            fresh = True
         else:
-            t = t_new
-            y[:] = y1
-            for i in range(m):
+            for i in range(m):  # the last stage was evaluated here: k[6] and ``out`` (FSAL)
+                y[i] = y1[i]
                 k[0, i] = k[6, i]
             h *= next_step_factor(en, previous_err, True)
             previous_err = max(en, 1e-4)
-        _end_step_peaks(t, n, out, peaks)
-        if _release_held(n, stuck, direction, out, veh):
-            train_rhs(t, y, n, stuck, direction, model, k, 0, out)
-            nfev += 1
-        if stuck.sum() == n:
-            status = 0
-            break
     if times[n_out - 1] < t:
         if n_out == times.shape[0]:
             times, states, stucks, directions = _grow(times, states, stucks, directions)
-        times[n_out], states[n_out], stucks[n_out], directions[n_out] = t, y, stuck, direction
+        _put_sample(times, states, stucks, directions, n_out, t, y, stuck, direction)
         n_out += 1
-    n_c = n - 1
     return (
-        times[:n_out].copy(),
-        states[:n_out].copy(),
-        stucks[:n_out].copy(),
-        directions[:n_out].copy(),
-        peaks[:, :n_c].copy(),
-        stop_time,
-        status,
-        accepted,
-        rejected,
-        nfev,
-        t,
-        failure_component,
-    )
+        times, states, stucks, directions, n_out, peaks, stop_time, status, accepted, rejected,
+        nfev, t, failure_component
+    )  # fmt: skip
 
 
 def run(problem) -> RawSolution:
     """Integrate an assembled :class:`~brakewave.assembly.Problem` with the fast engine."""
     p = problem
-    (t, y, stuck, direction, peaks, stop_time, status, accepted, rejected, nfev, t_last,
+    (t, y, stuck, direction, n_out, peaks, stop_time, status, accepted, rejected, nfev, t_last,
      failure_component) = integrate(
         p.y0, p.t0, p.t_end, p.n, *p.model, p.atol, p.rtol, p.output_step, p.max_steps, p.corners
     )  # fmt: skip
+    # The sample arrays are oversized (grown by doubling): keep the rows written, as copies.
+    t, y, stuck, direction = (a[:n_out].copy() for a in (t, y, stuck, direction))
+    peaks = peaks[:, : p.n - 1].copy()
     return RawSolution(
         t=t,
         y=y,

@@ -8,6 +8,19 @@ approximate operations), and NaN and infinity keep their meaning (no ``nnan``/``
 engines' checks for a non-finite state still work. Reassociation, contraction and reciprocal
 division (``reassoc``, ``contract``, ``arcp``) were measured to save another 10–20 % but change
 results at rounding level; they are left off.
+
+Inlining. Numba's own ``inline="always"`` copies a function's typed IR into each caller, and
+every copy is typed again: on a cold cache the founding case took 63 s to compile when the
+force laws and the driver's helpers were all inlined that way. It is kept only where an
+ordinary call costs run time, measured on the founding case: the right-hand side
+(``forces_kernel``, ``rhs_kernel``) and the driver's trial step, whose many array arguments
+would be reference-counted on every call, and ``coupling_force``, called once per coupling
+and too large for LLVM to inline on its own (calling it doubled the engine's time). Every
+other helper is an ordinary call, which LLVM inlines where it pays; the driver
+(:func:`brakewave.engines.fast.integrate`) evaluates the right-hand side at a single place
+besides the stages, and its bookkeeping avoids array-expression and slice assignment, which
+pull in numba's broadcasting and error-message machinery. A cold compile of the founding case
+now takes about 20 s; results are bit for bit those of the fully inlined code.
 """
 
 from __future__ import annotations

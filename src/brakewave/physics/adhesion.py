@@ -64,7 +64,7 @@ def fluctuation_table(
     return step, np.maximum(1.0 + table, 0.05)
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def section_factor(position, row, i, count_column, first_column, width):
     """Product of the factors of the track sections containing ``position`` [m]; the sections
     are stored as ``width`` starts, ``width`` ends and ``width`` factors from ``first_column``."""
@@ -77,7 +77,7 @@ def section_factor(position, row, i, count_column, first_column, width):
     return factor
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def available_adhesion(t, dt, table, i, mean):
     """μ_mean · (1 + ε_i(t)) [-], linear between the samples of ``table[i]`` (step ``dt``);
     ``t`` is the time, or the track position from the table's origin for a field along the

@@ -91,7 +91,7 @@ def state_size(n, wsp=False):
     return 5 * n + 2 if wsp else 4 * n + 2
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _gradient_at(position, profile_x, profile_g):
     """Gradient [-] at ``position`` [m] of a step profile (first section extends backwards)."""
     k = 0
@@ -351,14 +351,16 @@ def evaluate_samples(t, y, stuck, direction, n, model):
     gravity = np.zeros((nt, n))
     dydt = np.zeros((1, y.shape[1]))
     out = force_buffers(n)
-    veh_mass = model[0][:, V_MASS]
-    for k in range(nt):
+    veh = model[0]
+    for k in range(nt):  # explicit loops: row assignments cost seconds of compilation
         train_rhs(t[k], y[k], n, stuck[k], direction[k], model, dydt, 0, out)
-        acceleration[k] = dydt[0, n : 2 * n]
-        coupling[k] = out[0]
-        brake[k] = out[1]
-        pressure[k] = out[2]
-        gravity[k] = out[3]
-        used[k] = out[4] / (veh_mass * GRAVITY)
-        available[k] = out[5]
+        for i in range(n):
+            acceleration[k, i] = dydt[0, n + i]
+            brake[k, i] = out[1][i]
+            pressure[k, i] = out[2][i]
+            gravity[k, i] = out[3][i]
+            used[k, i] = out[4][i] / (veh[i, V_MASS] * GRAVITY)
+            available[k, i] = out[5][i]
+        for j in range(n - 1):
+            coupling[k, j] = out[0][j]
     return acceleration, coupling[:, : n - 1], brake, pressure, gravity, used, available

@@ -49,7 +49,7 @@ def resistance_coefficients(law, mass: float) -> tuple[float, float, float, floa
     return _LAWS[law.law](law, mass)
 
 
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def running_resistance(speed, a, b, c, headwind):
     """Running resistance R [N] at ``speed`` [m/s] ≥ 0: ``a + b·v + c·(v + Δv)²``."""
     w = speed + headwind
