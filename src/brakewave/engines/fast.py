@@ -31,13 +31,13 @@ from brakewave.engines.peaks import (
 )
 from brakewave.numerics.compile import FASTMATH
 from brakewave.numerics.dopri import (
-    A,
     C,
-    E,
     dense_coefficients,
     dense_eval,
+    error_estimate,
     error_norm,
     next_step_factor,
+    stage_state,
 )
 from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import (
@@ -188,27 +188,14 @@ def _attempt(
     """One DOPRI5 trial step from (t, y) with ``k[0]`` = f(t, y): fills ``k``, the new state
     ``y1`` (its forces in ``out``) and the error estimate ``err``; returns the error norm and
     the component with the largest scaled error."""
-    m = y.shape[0]
     for s in range(1, 7):
-        for i in range(m):
-            acc = 0.0
-            for r in range(s):
-                acc += A[s, r] * k[r, i]
-            y1[i] = y[i] + h * acc
+        stage_state(s, y, k, h, y1)
         rhs_kernel(
             t + C[s] * h, y1, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x,
             profile_g, adh, k, s, cf, bf, pf, gf, uf, af
         )  # fmt: skip
-    worst, worst_q = 0, -1.0
-    for i in range(m):
-        acc = 0.0
-        for r in range(7):
-            acc += E[r] * k[r, i]
-        err[i] = h * acc
-        q = abs(err[i]) / (atol[i] + rtol * max(abs(y[i]), abs(y1[i])))
-        if q > worst_q or q != q:
-            worst, worst_q = i, q
-    return error_norm(y, y1, err, atol, rtol), worst
+    error_estimate(k, h, err)
+    return error_norm(y, y1, err, atol, rtol)
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)

@@ -21,6 +21,12 @@ other helper is an ordinary call, which LLVM inlines where it pays; the driver
 besides the stages, and its bookkeeping avoids array-expression and slice assignment, which
 pull in numba's broadcasting and error-message machinery. A cold compile of the founding case
 now takes about 20 s; results are bit for bit those of the fully inlined code.
+
+Vectorisation. The DOPRI5 stage sums, error estimate and dense-output coefficients
+(:mod:`brakewave.numerics.dopri`) are single passes over the components with the tableau's
+coefficients written out, which LLVM turns into SIMD loops; a loop over the stages inside the
+loop over the components stays scalar. The terms are added in the same order as before, so
+this too changed no result (it cut the 200-coach train's time by about a fifth).
 """
 
 from __future__ import annotations

@@ -23,8 +23,10 @@ __all__ = [
     "E",
     "dense_coefficients",
     "dense_eval",
+    "error_estimate",
     "error_norm",
     "next_step_factor",
+    "stage_state",
 ]
 
 C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -63,16 +65,67 @@ BETA = 0.04
 """PI controller constants (Hairer et al. §IV.2, as in their DOPRI5 code)."""
 
 
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def stage_state(s, y, k, h, out):
+    """``out`` = y + h·Σ_{r<s} A[s, r]·k[r], the state at which stage ``s`` (1 … 6) is
+    evaluated; for s = 6 the fifth-order solution.
+
+    One pass per stage with the coefficients written out, so that LLVM vectorises the loop
+    over the components (a loop over r inside would not be); the terms are added in the
+    order r = 0, 1, … as in a running sum.
+    """
+    m = y.shape[0]
+    a0, a1, a2, a3, a4, a5 = A[s, 0], A[s, 1], A[s, 2], A[s, 3], A[s, 4], A[s, 5]
+    if s == 1:
+        for i in range(m):
+            out[i] = y[i] + h * (a0 * k[0, i])
+    elif s == 2:
+        for i in range(m):
+            out[i] = y[i] + h * (a0 * k[0, i] + a1 * k[1, i])
+    elif s == 3:
+        for i in range(m):
+            out[i] = y[i] + h * (a0 * k[0, i] + a1 * k[1, i] + a2 * k[2, i])
+    elif s == 4:
+        for i in range(m):
+            out[i] = y[i] + h * (a0 * k[0, i] + a1 * k[1, i] + a2 * k[2, i] + a3 * k[3, i])
+    elif s == 5:
+        for i in range(m):
+            out[i] = y[i] + h * (
+                a0 * k[0, i] + a1 * k[1, i] + a2 * k[2, i] + a3 * k[3, i] + a4 * k[4, i]
+            )  # fmt: skip
+    else:
+        for i in range(m):
+            out[i] = y[i] + h * (
+                a0 * k[0, i] + a1 * k[1, i] + a2 * k[2, i] + a3 * k[3, i] + a4 * k[4, i]
+                + a5 * k[5, i]
+            )  # fmt: skip
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def error_estimate(k, h, out):
+    """``out`` = h·Σ_r E[r]·k[r], the difference between the fifth- and fourth-order
+    solutions (one vectorised pass, terms in the order r = 0 … 6)."""
+    e0, e1, e2, e3, e4, e5, e6 = E[0], E[1], E[2], E[3], E[4], E[5], E[6]
+    for i in range(out.shape[0]):
+        out[i] = h * (
+            e0 * k[0, i] + e1 * k[1, i] + e2 * k[2, i] + e3 * k[3, i] + e4 * k[4, i]
+            + e5 * k[5, i] + e6 * k[6, i]
+        )  # fmt: skip
+
+
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def error_norm(y0, y1, err, atol, rtol):
-    """RMS of the error estimate ``err`` scaled by ``atol + rtol·max(|y0|, |y1|)``."""
+    """RMS of the error estimate ``err`` scaled by ``atol + rtol·max(|y0|, |y1|)``, and the
+    index of the component with the largest scaled error (the first NaN if there is one)."""
     total = 0.0
+    worst, worst_q = 0, -1.0
     m = y0.shape[0]
     for k in range(m):
-        scale = atol[k] + rtol * max(abs(y0[k]), abs(y1[k]))
-        q = err[k] / scale
+        q = abs(err[k]) / (atol[k] + rtol * max(abs(y0[k]), abs(y1[k])))
         total += q * q
-    return np.sqrt(total / m)
+        if q > worst_q or (q != q and worst_q == worst_q):
+            worst, worst_q = k, q
+    return np.sqrt(total / m), worst
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
@@ -97,6 +150,7 @@ def dense_coefficients(y0, y1, k, h, out):
     """Coefficients of the continuous extension over one step; ``k`` holds the 7 stages as
     rows, ``out`` is a (5, m) array filled in place."""
     m = y0.shape[0]
+    d0, d1, d2, d3, d4, d5, d6 = D[0], D[1], D[2], D[3], D[4], D[5], D[6]
     for i in range(m):
         dy = y1[i] - y0[i]
         bspl = h * k[0, i] - dy
@@ -104,10 +158,10 @@ def dense_coefficients(y0, y1, k, h, out):
         out[1, i] = dy
         out[2, i] = bspl
         out[3, i] = dy - h * k[6, i] - bspl
-        acc = 0.0
-        for s in range(7):
-            acc += D[s] * k[s, i]
-        out[4, i] = h * acc
+        out[4, i] = h * (
+            d0 * k[0, i] + d1 * k[1, i] + d2 * k[2, i] + d3 * k[3, i] + d4 * k[4, i]
+            + d5 * k[5, i] + d6 * k[6, i]
+        )  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
