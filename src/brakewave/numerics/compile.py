@@ -13,7 +13,7 @@ Inlining. Numba's own ``inline="always"`` copies a function's typed IR into each
 every copy is typed again: on a cold cache the founding case took 63 s to compile when the
 force laws and the driver's helpers were all inlined that way. It is kept only where an
 ordinary call costs run time, measured on the founding case: the right-hand side
-(``forces_kernel``, ``rhs_kernel``) and the driver's trial step, whose many array arguments
+(``rhs_kernel``) and the driver's trial step, whose many array arguments
 would be reference-counted on every call, and ``coupling_force``, called once per coupling
 and too large for LLVM to inline on its own (calling it doubled the engine's time). Every
 other helper is an ordinary call, which LLVM inlines where it pays; the driver
@@ -26,7 +26,10 @@ Vectorisation. The DOPRI5 stage sums, error estimate and dense-output coefficien
 (:mod:`brakewave.numerics.dopri`) are single passes over the components with the tableau's
 coefficients written out, which LLVM turns into SIMD loops; a loop over the stages inside the
 loop over the components stays scalar. The terms are added in the same order as before, so
-this too changed no result (it cut the 200-coach train's time by about a fifth).
+this too changed no result (it cut the 200-coach train's time by about a fifth). Likewise the
+right-hand side makes one pass over the couplings and one over the vehicles, forming each
+vehicle's equation of motion as soon as its forces are known (a second pass over the
+vehicles cost about 5 % more).
 """
 
 from __future__ import annotations

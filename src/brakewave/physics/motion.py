@@ -49,7 +49,6 @@ __all__ = [
     "evaluate_forces",
     "evaluate_samples",
     "force_buffers",
-    "forces_kernel",
     "holding_margin",
     "rhs_kernel",
     "state_size",
@@ -101,10 +100,12 @@ def _gradient_at(position, profile_x, profile_g):
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
-def forces_kernel(
+def rhs_kernel(
     t,
     y,
     n,
+    stuck,
+    direction,
     veh,
     fill_t,
     fill_f,
@@ -113,6 +114,8 @@ def forces_kernel(
     profile_x,
     profile_g,
     adh,
+    dydt,
+    stage,
     coupling_out,
     brake_out,
     pressure_out,
@@ -120,21 +123,33 @@ def forces_kernel(
     used_out,
     available_out,
 ):
-    """Coupling forces, brake forces, cylinder pressures and gravity forces at (t, y).
+    """Right-hand side dy/dt of the train (layout in the module docstring), written into row
+    ``stage`` of the 2-D array ``dydt``, and the forces behind it in the buffers.
 
-    Fills the buffers with the coupling forces (n − 1) [N], brake forces (n) [N, magnitude],
-    cylinder pressures (n) [Pa], gravity forces (n) [N, positive = retarding], the adhesion
-    used by the friction brake as its force F [N] (:func:`evaluate_samples` divides by m g)
-    and the available adhesion μ_i [-] (not written without WSP: NaN from the buffers)
-    (:mod:`brakewave.physics.adhesion`). Parameter
-    rows are addressed by index (no array views in the compiled inner loop). The parameter
-    arrays are those of :attr:`brakewave.assembly.Problem.model`; :func:`evaluate_forces` is
-    the same with them (and the buffers) as tuples. The arrays are passed one by one on the
-    integrator's hot path because numba's code is about 10 % faster that way.
+    ``stuck[i]`` is 1 for a vehicle held at standstill, ``direction[i]`` = ±1 the sign of its
+    motion otherwise. The buffers receive the coupling forces (n − 1) [N], brake forces (n)
+    [N, magnitude], cylinder pressures (n) [Pa], gravity forces (n) [N, positive =
+    retarding], the adhesion used by the friction brake as its force F [N]
+    (:func:`evaluate_samples` divides by m g) and the available adhesion μ_i [-] (not
+    written without WSP: NaN from the buffers) (:mod:`brakewave.physics.adhesion`).
+
+    One pass over the couplings and one over the vehicles: each vehicle's equation of motion
+    is formed as soon as its forces are known. Parameter rows are addressed by index (no array
+    views in the compiled inner loop). The parameter arrays are those of
+    :attr:`brakewave.assembly.Problem.model`; :func:`train_rhs` is the same with them (and the
+    buffers) as tuples. The arrays are passed one by one on the integrator's hot path because
+    numba's code is about 10 % faster that way.
     """
+    coupling_power = 0.0
     for j in range(n - 1):
         d_rate = y[n + j + 1] - y[n + j]
         coupling_out[j] = coupling_force(y[1 + j], d_rate, y[2 * n + j], cpl, j)
+        dydt[stage, 1 + j] = d_rate
+        dydt[stage, 2 * n + j] = hysteresis_rate(d_rate, y[2 * n + j], cpl, j)
+        coupling_power += coupling_out[j] * d_rate
+    dydt[stage, 0] = y[n]
+    resistance_power = 0.0
+    gravity_power = 0.0
     position = y[0]
     constant_grade = profile_x.shape[0] == 1
     wsp = y.shape[0] > 4 * n + 2  # the WSP limits are states
@@ -143,7 +158,8 @@ def forces_kernel(
             position += y[i]
         tau = t - veh[i, V_START]
         p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
-        speed = abs(y[n + i])
+        v = y[n + i]
+        speed = abs(v)
         if speed > veh[i, V_HP_SPEED]:  # position R, high-power stage (factor 1 otherwise)
             p *= veh[i, V_HP_FACTOR]
         pressure_out[i] = p
@@ -175,100 +191,39 @@ def forces_kernel(
             demand = min(demand, y[4 * n + 2 + i], mu * veh[i, V_MASS] * GRAVITY)
             available_out[i] = mu  # (left at NaN, its initial value, without WSP)
         used_out[i] = demand
-        brake_out[i] = demand
+        brake = demand
         if veh[i, V_MG_FORCE] > 0.0:
             mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
-            brake_out[i] += track_brake_force(
+            brake += track_brake_force(
                 t, speed, veh[i, V_MG_START], veh[i, V_MG_FORCE], veh[i, V_MG_RELEASE], mu
             )
+        brake_out[i] = brake
         if constant_grade:
             grade = profile_g[0]
         else:
             grade = _gradient_at(position - veh[i, V_OFFSET], profile_x, profile_g)
-        gravity_out[i] = veh[i, V_MASS] * GRAVITY * grade
-
-
-@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
-def rhs_kernel(
-    t,
-    y,
-    n,
-    stuck,
-    direction,
-    veh,
-    fill_t,
-    fill_f,
-    fill_n,
-    cpl,
-    profile_x,
-    profile_g,
-    adh,
-    dydt,
-    stage,
-    coupling_out,
-    brake_out,
-    pressure_out,
-    gravity_out,
-    used_out,
-    available_out,
-):
-    """Right-hand side dy/dt of the train (layout in the module docstring), written into row
-    ``stage`` of the 2-D array ``dydt``.
-
-    ``stuck[i]`` is 1 for a vehicle held at standstill, ``direction[i]`` = ±1 the sign of its
-    motion otherwise. The arrays are as in :func:`forces_kernel`, which fills the buffers;
-    :func:`train_rhs` is the same with tuples.
-    """
-    forces_kernel(
-        t,
-        y,
-        n,
-        veh,
-        fill_t,
-        fill_f,
-        fill_n,
-        cpl,
-        profile_x,
-        profile_g,
-        adh,
-        coupling_out,
-        brake_out,
-        pressure_out,
-        gravity_out,
-        used_out,
-        available_out,
-    )
-    dydt[stage, 0] = y[n]
-    resistance_power = 0.0
-    gravity_power = 0.0
-    for i in range(n):
-        v = y[n + i]
-        dydt[stage, 3 * n - 1 + i] = brake_out[i] * abs(v)
+        gravity = veh[i, V_MASS] * GRAVITY * grade
+        gravity_out[i] = gravity
+        # the equation of motion of vehicle i (module docstring)
+        dydt[stage, 3 * n - 1 + i] = brake * speed
         if stuck[i]:
             dydt[stage, n + i] = 0.0
             continue
-        s = direction[i]
         resistance = running_resistance(
-            abs(v), veh[i, V_RES_A], veh[i, V_RES_B], veh[i, V_RES_C], veh[i, V_RES_DV]
+            speed, veh[i, V_RES_A], veh[i, V_RES_B], veh[i, V_RES_C], veh[i, V_RES_DV]
         )
-        net = -s * (brake_out[i] + resistance) - gravity_out[i]
+        net = -direction[i] * (brake + resistance) - gravity
         if i < n - 1:
             net += coupling_out[i]
         if i > 0:
             net -= coupling_out[i - 1]
         dydt[stage, n + i] = net / veh[i, V_INERTIA]
-        resistance_power += resistance * abs(v)
-        gravity_power += gravity_out[i] * v
-    coupling_power = 0.0
-    for j in range(n - 1):
-        d_rate = y[n + j + 1] - y[n + j]
-        dydt[stage, 1 + j] = d_rate
-        dydt[stage, 2 * n + j] = hysteresis_rate(d_rate, y[2 * n + j], cpl, j)
-        coupling_power += coupling_out[j] * d_rate
+        resistance_power += resistance * speed
+        gravity_power += gravity * v
     dydt[stage, 4 * n - 1] = resistance_power
     dydt[stage, 4 * n] = gravity_power
     dydt[stage, 4 * n + 1] = coupling_power
-    if y.shape[0] > 4 * n + 2:  # WSP force limits, dL/dt = (η A − L)/τ
+    if wsp:  # WSP force limits, dL/dt = (η A − L)/τ
         for i in range(n):
             rate = 0.0
             if veh[i, V_WSP_UTIL] > 0.0:
@@ -279,15 +234,20 @@ def rhs_kernel(
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
 def evaluate_forces(t, y, n, model, out):
-    """:func:`forces_kernel` with the parameter arrays as the tuple ``model`` =
+    """The forces of :func:`rhs_kernel` at (t, y) in the tuple of buffers ``out`` =
+    ``(coupling, brake, pressure, gravity, used, available)`` (:func:`force_buffers`), with
+    the parameter arrays as the tuple ``model`` =
     ``(veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)``
-    (:attr:`brakewave.assembly.Problem.model`) and the buffers as the tuple ``out`` =
-    ``(coupling, brake, pressure, gravity, used, available)`` (:func:`force_buffers`)."""
+    (:attr:`brakewave.assembly.Problem.model`). The forces do not depend on which vehicles
+    are held; the derivatives computed alongside are discarded."""
     veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh = model
     cf, bf, pf, gf, uf, af = out
-    forces_kernel(
-        t, y, n, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh, cf, bf, pf, gf, uf,
-        af
+    dydt = np.empty((1, y.shape[0]))
+    stuck = np.zeros(n, np.int64)
+    direction = np.ones(n)
+    rhs_kernel(
+        t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh,
+        dydt, 0, cf, bf, pf, gf, uf, af
     )  # fmt: skip
 
 
