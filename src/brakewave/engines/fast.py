@@ -38,6 +38,7 @@ from brakewave.numerics.dopri import (
     error_norm,
     next_step_factor,
     stage_state,
+    worst_component,
 )
 from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import (
@@ -186,8 +187,7 @@ def _attempt(
     rtol,
 ):
     """One DOPRI5 trial step from (t, y) with ``k[0]`` = f(t, y): fills ``k``, the new state
-    ``y1`` (its forces in ``out``) and the error estimate ``err``; returns the error norm and
-    the component with the largest scaled error."""
+    ``y1`` (its forces in ``out``) and the error estimate ``err``; returns the error norm."""
     for s in range(1, 7):
         stage_state(s, y, k, h, y1)
         rhs_kernel(
@@ -316,7 +316,7 @@ def integrate(
         if h < 1e-12 * max(1.0, abs(t)):
             status = 3
             break
-        en, worst = _attempt(
+        en = _attempt(
             t, h, y, y1, err, k, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl,
             profile_x, profile_g, adh, out[0], out[1], out[2], out[3], out[4], out[5], atol,
             rtol
@@ -325,7 +325,7 @@ def integrate(
         if not np.isfinite(en):
             nonfinite += 1
             rejected += 1
-            failure_component = worst
+            failure_component = worst_component(y, y1, err, atol, rtol)
             if nonfinite > 50:
                 status = 4
                 break
@@ -334,7 +334,7 @@ def integrate(
         nonfinite = 0
         if en > 1.0:
             rejected += 1
-            failure_component = worst
+            failure_component = worst_component(y, y1, err, atol, rtol)
             h *= next_step_factor(en, previous_err, False)
             continue
         accepted += 1

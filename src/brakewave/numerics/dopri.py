@@ -27,6 +27,7 @@ __all__ = [
     "error_norm",
     "next_step_factor",
     "stage_state",
+    "worst_component",
 ]
 
 C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -115,17 +116,26 @@ def error_estimate(k, h, out):
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def error_norm(y0, y1, err, atol, rtol):
-    """RMS of the error estimate ``err`` scaled by ``atol + rtol·max(|y0|, |y1|)``, and the
-    index of the component with the largest scaled error (the first NaN if there is one)."""
+    """RMS of the error estimate ``err`` scaled by ``atol + rtol·max(|y0|, |y1|)``."""
     total = 0.0
-    worst, worst_q = 0, -1.0
     m = y0.shape[0]
     for k in range(m):
-        q = abs(err[k]) / (atol[k] + rtol * max(abs(y0[k]), abs(y1[k])))
+        scale = atol[k] + rtol * max(abs(y0[k]), abs(y1[k]))
+        q = err[k] / scale
         total += q * q
+    return np.sqrt(total / m)
+
+
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def worst_component(y0, y1, err, atol, rtol):
+    """Index of the component with the largest scaled error of :func:`error_norm` (the first
+    NaN if there is one): what a failed step names."""
+    worst, worst_q = 0, -1.0
+    for k in range(y0.shape[0]):
+        q = abs(err[k]) / (atol[k] + rtol * max(abs(y0[k]), abs(y1[k])))
         if q > worst_q or (q != q and worst_q == worst_q):
             worst, worst_q = k, q
-    return np.sqrt(total / m), worst
+    return worst
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)

@@ -132,17 +132,17 @@ def test_error_norm_is_scaled_rms():
     rtol = 1e-3
     scale = atol + rtol * np.maximum(np.abs(y0), np.abs(y1))
     expected = math.sqrt(np.mean((err / scale) ** 2))
-    norm, worst = dopri.error_norm(y0, y1, err, atol, rtol)
     # Same sum: rounding only.
-    assert_allclose(norm, expected, rtol=1e-14)
+    assert_allclose(dopri.error_norm(y0, y1, err, atol, rtol), expected, rtol=1e-14)
+    worst = dopri.worst_component(y0, y1, err, atol, rtol)
     assert worst == int(np.argmax(np.abs(err) / scale)) == 2  # 1e-6 against atol alone
 
 
 def test_error_norm_names_a_non_finite_component():
     y = np.zeros(4)
     err = np.array([1e-3, np.nan, 1.0, np.nan])
-    norm, worst = dopri.error_norm(y, y, err, np.full(4, 1e-6), 1e-3)
-    assert np.isnan(norm) and worst == 1
+    assert np.isnan(dopri.error_norm(y, y, err, np.full(4, 1e-6), 1e-3))
+    assert dopri.worst_component(y, y, err, np.full(4, 1e-6), 1e-3) == 1
 
 
 def test_step_factor_limits_and_values():
