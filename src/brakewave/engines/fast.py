@@ -32,8 +32,10 @@ from brakewave.engines.peaks import (
 from brakewave.numerics.compile import FASTMATH
 from brakewave.numerics.dopri import (
     C,
+    component_coefficients,
     dense_coefficients,
     dense_eval,
+    dense_value,
     error_estimate,
     error_norm,
     next_step_factor,
@@ -130,26 +132,49 @@ def _release_held(n, stuck, direction, out, veh):
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
-def _interior_peaks(t, h, theta_end, y, y_end, coef, n, cpl, peaks):
+def _interior_peaks(t, h, theta_end, y, y_end, y1, k, n, cpl, peaks):
     """Peaks between the ends of a step: where a coupling's deflection rate changes sign
     within the step, its deflection is extreme; locate that instant on the dense output and
-    take the force there (the loading curve's extreme, ḋ = 0)."""
+    take the force there (the loading curve's extreme, ḋ = 0). The step goes from ``y`` to
+    ``y1`` with stages ``k`` and ends at θ = ``theta_end`` in ``y_end``; only the reversing
+    couplings' components of the dense output are formed."""
     for j in range(n - 1):
         r0 = y[n + j + 1] - y[n + j]
         r1 = y_end[n + j + 1] - y_end[n + j]
         if r0 * r1 >= 0.0:
             continue
+        rear = component_coefficients(y, y1, k, h, n + j + 1)
+        front = component_coefficients(y, y1, k, h, n + j)
         lo, hi = 0.0, theta_end
         for _ in range(_PEAK_BISECTIONS):
             mid = 0.5 * (lo + hi)
-            rate = dense_eval(coef, mid, n + j + 1) - dense_eval(coef, mid, n + j)
+            rate = dense_value(rear, mid) - dense_value(front, mid)
             if rate * r0 > 0.0:
                 lo = mid
             else:
                 hi = mid
-        d = dense_eval(coef, lo, 1 + j)
-        force = coupling_force(d, 0.0, dense_eval(coef, lo, 2 * n + j), cpl, j)
-        record_peak(peaks, j, force, t + lo * h)
+        d = dense_value(component_coefficients(y, y1, k, h, 1 + j), lo)
+        z = dense_value(component_coefficients(y, y1, k, h, 2 * n + j), lo)
+        record_peak(peaks, j, coupling_force(d, 0.0, z, cpl, j), t + lo * h)
+
+
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def _stopping(n, y1, stuck, direction):
+    """Whether a moving vehicle's speed crossed zero in the step (:func:`_first_stop`)."""
+    for i in range(n):  # noqa: SIM110 (numba compiles no generator expressions)
+        if not stuck[i] and direction[i] * y1[n + i] <= 0.0:
+            return True
+    return False
+
+
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def _releasing(n, stuck, out, veh):
+    """Whether a held vehicle's brake no longer holds it at the step's end
+    (:func:`_first_release`)."""
+    for i in range(n):  # noqa: SIM110 (numba compiles no generator expressions)
+        if stuck[i] and holding_margin(i, n, out, veh)[1] < 0.0:
+            return True
+    return False
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
@@ -338,21 +363,30 @@ def integrate(
             h *= next_step_factor(en, previous_err, False)
             continue
         accepted += 1
-        dense_coefficients(y, y1, k, h, coef)
-        first, theta = _first_stop(n, y1, coef, stuck, direction)
-        freed, theta_free = _first_release(t, h, coef, n, stuck, model, ym, out)
-        if freed >= 0 and theta_free < theta:
-            first, theta = -1, theta_free
-        else:
-            freed = -1
+        first = freed = -1
+        theta = 1.0
+        # The whole dense output only where it is used: an output sample or an event in the
+        # step (most steps of a long train have neither).
+        if (
+            next_out <= t + h
+            or _stopping(n, y1, stuck, direction)
+            or _releasing(n, stuck, out, veh)
+        ):
+            dense_coefficients(y, y1, k, h, coef)
+            first, theta = _first_stop(n, y1, coef, stuck, direction)
+            freed, theta_free = _first_release(t, h, coef, n, stuck, model, ym, out)
+            if freed >= 0 and theta_free < theta:
+                first, theta = -1, theta_free
+            else:
+                freed = -1
         event = first >= 0 or freed >= 0
         if event:
             for i in range(m):
                 ym[i] = dense_eval(coef, theta, i)
-            _interior_peaks(t, h, theta, y, ym, coef, n, cpl, peaks)
+            _interior_peaks(t, h, theta, y, ym, y1, k, n, cpl, peaks)
         else:
             theta = 1.0
-            _interior_peaks(t, h, 1.0, y, y1, coef, n, cpl, peaks)
+            _interior_peaks(t, h, 1.0, y, y1, y1, k, n, cpl, peaks)
         t_new = t + theta * h
         if event and t_new <= t + 1e-12 * max(1.0, abs(t)):
             stalled += 1  # an event at the very start of the step: no progress

@@ -21,8 +21,10 @@ __all__ = [
     "C",
     "D",
     "E",
+    "component_coefficients",
     "dense_coefficients",
     "dense_eval",
+    "dense_value",
     "error_estimate",
     "error_norm",
     "next_step_factor",
@@ -155,29 +157,39 @@ def next_step_factor(err, previous_err, accepted):
     return 1.0 / min(1.0 / MIN_FACTOR, fac / SAFETY)
 
 
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def component_coefficients(y0, y1, k, h, i):
+    """The five coefficients of component ``i``'s continuous extension over one step (the
+    column ``i`` of :func:`dense_coefficients`), for a driver that needs a few components
+    only."""
+    dy = y1[i] - y0[i]
+    bspl = h * k[0, i] - dy
+    tail = h * (
+        D[0] * k[0, i] + D[1] * k[1, i] + D[2] * k[2, i] + D[3] * k[3, i] + D[4] * k[4, i]
+        + D[5] * k[5, i] + D[6] * k[6, i]
+    )  # fmt: skip
+    return y0[i], dy, bspl, dy - h * k[6, i] - bspl, tail
+
+
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def dense_coefficients(y0, y1, k, h, out):
     """Coefficients of the continuous extension over one step; ``k`` holds the 7 stages as
-    rows, ``out`` is a (5, m) array filled in place."""
-    m = y0.shape[0]
-    d0, d1, d2, d3, d4, d5, d6 = D[0], D[1], D[2], D[3], D[4], D[5], D[6]
-    for i in range(m):
-        dy = y1[i] - y0[i]
-        bspl = h * k[0, i] - dy
-        out[0, i] = y0[i]
-        out[1, i] = dy
-        out[2, i] = bspl
-        out[3, i] = dy - h * k[6, i] - bspl
-        out[4, i] = h * (
-            d0 * k[0, i] + d1 * k[1, i] + d2 * k[2, i] + d3 * k[3, i] + d4 * k[4, i]
-            + d5 * k[5, i] + d6 * k[6, i]
-        )  # fmt: skip
+    rows, ``out`` is a (5, m) array filled in place (one vectorised pass)."""
+    for i in range(y0.shape[0]):
+        out[0, i], out[1, i], out[2, i], out[3, i], out[4, i] = component_coefficients(
+            y0, y1, k, h, i
+        )
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath=FASTMATH)
+def dense_value(c, theta):
+    """The continuous extension with coefficients ``c`` (a 5-tuple of
+    :func:`component_coefficients`) at ``theta`` = (t − t_0)/h ∈ [0, 1]."""
+    t1 = 1.0 - theta
+    return c[0] + theta * (c[1] + t1 * (c[2] + theta * (c[3] + t1 * c[4])))
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def dense_eval(coef, theta, i):
     """Component ``i`` of the dense output at ``theta`` = (t − t_0)/h ∈ [0, 1]."""
-    t1 = 1.0 - theta
-    return coef[0, i] + theta * (
-        coef[1, i] + t1 * (coef[2, i] + theta * (coef[3, i] + t1 * coef[4, i]))
-    )
+    return dense_value((coef[0, i], coef[1, i], coef[2, i], coef[3, i], coef[4, i]), theta)

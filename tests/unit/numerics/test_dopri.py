@@ -106,6 +106,20 @@ def test_dense_output_endpoints_and_slope():
         assert_allclose(slope, k[0, i], atol=1e-5)
 
 
+def test_one_component_of_the_dense_output_is_the_same_polynomial():
+    """The driver forms single components (the couplings that reverse within a step) with
+    component_coefficients/dense_value: the same numbers as the whole dense output."""
+    h, y0 = 0.3, np.array([1.0, 0.0])
+    y1, k, _ = _step(_oscillator, 0.0, y0, h)
+    coef = np.zeros((5, 2))
+    dopri.dense_coefficients(y0, y1, k, h, coef)
+    for i in range(2):
+        c = dopri.component_coefficients(y0, y1, k, h, i)
+        assert np.array_equal(np.array(c), coef[:, i])
+        for theta in (0.0, 0.137, 0.5, 1.0):
+            assert dopri.dense_value(c, theta) == dopri.dense_eval(coef, theta, i)
+
+
 def test_dense_output_is_fourth_order():
     """Interpolation error inside one step is O(h^5) (a 4th-order continuous extension)."""
     errors = []
