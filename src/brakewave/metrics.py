@@ -76,7 +76,15 @@ def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
 def _position_at(raw: RawSolution, time: float, n: int) -> np.ndarray:
     """Positions of all vehicles at ``time`` [m], interpolated between output samples (the
     front position and the deflections are interpolated; the positions are linear in them)."""
-    row = np.array([np.interp(time, raw.t, raw.y[:, c]) for c in range(n)])
+    t = raw.t
+    if time <= t[0]:
+        row = raw.y[0, :n]
+    elif time >= t[-1]:
+        row = raw.y[-1, :n]
+    else:  # np.interp's formula for all n columns at once
+        j = int(np.searchsorted(t, time, side="right")) - 1
+        slope = (raw.y[j + 1, :n] - raw.y[j, :n]) / (t[j + 1] - t[j])
+        row = slope * (time - t[j]) + raw.y[j, :n]
     return vehicle_positions(row[None, :], n)[0]
 
 

@@ -127,3 +127,19 @@ def test_output_samples_raise_the_engine_peaks(make_scenario):
     m = compute_metrics(p, raw, np.zeros((3, 2)), forces, 0.0)
     assert m.max_compression[0] == max(9e3, raw.max_compression[0])
     assert m.max_tension[0] == max(7e3, raw.max_tension[0])
+
+
+def test_positions_between_samples_are_those_of_np_interp():
+    """The stopping distances interpolate the states at the command and the end: all
+    columns at once, with np.interp's formula (clamped beyond the samples)."""
+    from brakewave.metrics import _position_at
+
+    rng = np.random.default_rng(3)
+    n = 4
+    t = np.cumsum(rng.uniform(0.05, 0.2, 30))
+    y = rng.normal(size=(30, 4 * n + 2))
+    raw = _raw(t, y, n=n)
+    for time in (t[0] - 1.0, t[0], t[3], 0.5 * (t[7] + t[8]), t[-1], t[-1] + 2.0):
+        row = np.array([np.interp(time, t, y[:, c]) for c in range(n)])
+        expected = pm.vehicle_positions(row[None, :], n)[0]
+        assert np.array_equal(_position_at(raw, time, n), expected), time
