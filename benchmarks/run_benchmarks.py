@@ -79,10 +79,10 @@ def founding_case(repeats: int, scipy_repeats: int) -> dict:
     problem = assemble(scenario)
     bw.simulate(scenario)  # warm-up: loads (or compiles) the cached kernels
     fast.run(problem)
-    t_sim, _, result = timed(lambda: bw.simulate(scenario), repeats)
-    t_engine, _, raw = timed(lambda: fast.run(assemble(scenario)), repeats)
+    t_sim, sims, result = timed(lambda: bw.simulate(scenario), repeats)
+    t_engine, engines, raw = timed(lambda: fast.run(assemble(scenario)), repeats)
     reference.run(problem)  # warm-up of the scipy path (numba RHS called from Python)
-    t_scipy, _, raw_scipy = timed(lambda: reference.run(assemble(scenario)), scipy_repeats)
+    t_scipy, scipys, raw_scipy = timed(lambda: reference.run(assemble(scenario)), scipy_repeats)
     summary = result.summary()
     return {
         "case": FOUNDING_CASE,
@@ -92,6 +92,9 @@ def founding_case(repeats: int, scipy_repeats: int) -> dict:
         "simulate_median_s": t_sim,
         "fast_engine_median_s": t_engine,
         "scipy_engine_median_s": t_scipy,
+        "simulate_min_s": min(sims),
+        "fast_engine_min_s": min(engines),
+        "scipy_engine_min_s": min(scipys),
         "ratio_scipy_over_fast_engine": t_scipy / t_engine,
         "ratio_scipy_over_fast_simulate": t_scipy / t_sim,
         "fast_steps": raw.accepted_steps,
@@ -112,8 +115,8 @@ def scaling(sizes, repeats: int) -> list[dict]:
     for n in sizes:
         scenario = long_train(n)
         fast.run(assemble(scenario))  # warm-up
-        t_engine, _, raw = timed(lambda s=scenario: fast.run(assemble(s)), repeats)
-        t_sim, _, result = timed(lambda s=scenario: bw.simulate(s), max(1, repeats // 2))
+        t_engine, engines, raw = timed(lambda s=scenario: fast.run(assemble(s)), repeats)
+        t_sim, sims, result = timed(lambda s=scenario: bw.simulate(s), max(1, repeats // 2))
         simulated = float(raw.t[-1])
         rows.append(
             {
@@ -121,6 +124,8 @@ def scaling(sizes, repeats: int) -> list[dict]:
                 "repeats": repeats,
                 "engine_median_s": t_engine,
                 "simulate_median_s": t_sim,
+                "engine_min_s": min(engines),
+                "simulate_min_s": min(sims),
                 "simulated_time_s": simulated,
                 "stopped": raw.status == 0,
                 "status": result.stats.status,
@@ -133,7 +138,9 @@ def scaling(sizes, repeats: int) -> list[dict]:
             }
         )
         print(
-            f"  {n:4d} vehicles: {1e3 * t_engine:8.1f} ms, {raw.accepted_steps} steps", flush=True
+            f"  {n:4d} vehicles: {1e3 * t_engine:8.1f} ms (fastest {1e3 * min(engines):.1f}), "
+            f"{raw.accepted_steps} steps",
+            flush=True,
         )
     return rows
 
@@ -170,16 +177,17 @@ def print_report(report: dict) -> None:
     )
     print(
         f"    simulate(), fast engine    median of {a['repeats_fast']:3d}: "
-        f"{1e3 * a['simulate_median_s']:9.2f} ms"
+        f"{1e3 * a['simulate_median_s']:9.2f} ms   (fastest {1e3 * a['simulate_min_s']:.2f})"
     )
     print(
         f"    fast engine alone          median of {a['repeats_fast']:3d}: "
-        f"{1e3 * a['fast_engine_median_s']:9.2f} ms   steps {a['fast_steps']} "
-        f"(rejected {a['fast_rejected_steps']})"
+        f"{1e3 * a['fast_engine_median_s']:9.2f} ms   (fastest {1e3 * a['fast_engine_min_s']:.2f})"
+        f"   steps {a['fast_steps']} (rejected {a['fast_rejected_steps']})"
     )
     print(
         f"    scipy engine (RK45) alone  median of {a['repeats_scipy']:3d}: "
-        f"{1e3 * a['scipy_engine_median_s']:9.2f} ms   steps {a['scipy_steps']}"
+        f"{1e3 * a['scipy_engine_median_s']:9.2f} ms   "
+        f"(fastest {1e3 * a['scipy_engine_min_s']:.2f})   steps {a['scipy_steps']}"
     )
     print(
         f"    ratio scipy / fast: {a['ratio_scipy_over_fast_engine']:.1f} (engines), "
@@ -188,7 +196,8 @@ def print_report(report: dict) -> None:
     print()
     print("(b)-(d) library coaches of 30 t, 250 km/h, max_time 120 s, fast engine alone")
     header = (
-        f"{'n':>5} {'engine ms':>10} {'simulate ms':>12} {'sim. s':>7} {'stopped':>8} "
+        f"{'n':>5} {'engine ms':>10} {'fastest':>8} {'simulate ms':>12} {'sim. s':>7} "
+        f"{'stopped':>8} "
         f"{'steps':>7} {'rejected':>9} {'ms/sim s':>9} {'us/sim s/veh':>13}"
     )
     print(header)
@@ -196,6 +205,7 @@ def print_report(report: dict) -> None:
     for r in report["scaling"]:
         print(
             f"{r['vehicles']:5d} {1e3 * r['engine_median_s']:10.1f} "
+            f"{1e3 * r['engine_min_s']:8.1f} "
             f"{1e3 * r['simulate_median_s']:12.1f} {r['simulated_time_s']:7.1f} "
             f"{'yes' if r['stopped'] else 'no':>8} {r['steps']:7d} {r['rejected_steps']:9d} "
             f"{1e3 * r['engine_s_per_simulated_s']:9.2f} "
