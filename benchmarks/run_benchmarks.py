@@ -12,7 +12,12 @@ It measures, after a warm-up (numba compiles once and caches on disk):
 (b) a 200-vehicle train of library coaches from 250 km/h with ``solver.max_time = 120 s``;
 (c) the cost against the number of vehicles (10, 25, 50, 100, 200): time per simulated second
     and per vehicle, with the exponent of a power-law fit;
-(d) accepted and rejected steps of every run.
+(d) accepted and rejected steps of every run;
+(e) what the brake equipment beyond the seed model costs: the founding case with the shipped
+    kernel against a copy of the package compiled with ``brakewave.physics.motion.EQUIPMENT =
+    False`` (the seed model's kernel), and the 10-coach WSP case with random adhesion
+    ``coaches-10x30t-wsp`` against the founding case; each in fresh processes
+    (``benchmarks/time_engine.py``), alternated over a few rounds.
 
 It prints a table and writes ``benchmarks/results.json``. Timings are wall-clock
 (``time.perf_counter``) on whatever machine runs it; nothing here is a test.
@@ -24,8 +29,11 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -40,6 +48,8 @@ from brakewave.engines import fast, reference  # noqa: E402
 from brakewave.io import parse_scenario  # noqa: E402
 
 FOUNDING_CASE = "coaches-10x30t"
+WSP_CASE = "coaches-10x30t-wsp"
+SOURCE = HERE.parent / "src"
 TRAIN_SIZES = (10, 25, 50, 100, 200)
 
 LONG_TRAIN = """\
@@ -145,6 +155,74 @@ def scaling(sizes, repeats: int) -> list[dict]:
     return rows
 
 
+def _engine_times(source: Path, cases: list[str], repeats: int) -> dict[str, dict]:
+    """Run ``time_engine.py`` in a fresh process on ``cases`` with brakewave from ``source``."""
+    command = [sys.executable, str(HERE / "time_engine.py"), str(source), *cases]
+    done = subprocess.run(
+        [*command, "--repeats", str(repeats)], capture_output=True, text=True, check=False
+    )
+    if done.returncode:
+        raise RuntimeError(f"{' '.join(command)} failed:\n{done.stderr}")
+    records = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("{")]
+    return {r["case"]: r for r in records}
+
+
+def seed_model_copy(directory: Path) -> Path:
+    """A copy of the package in ``directory`` whose kernel is compiled without the equipment
+    beyond the seed model (``EQUIPMENT = False``); returns the directory holding it."""
+    target = directory / "brakewave"
+    shutil.copytree(
+        SOURCE / "brakewave", target, ignore=shutil.ignore_patterns("__pycache__", "*.nb[ic]")
+    )
+    motion = target / "physics" / "motion.py"
+    text = motion.read_text(encoding="utf-8")
+    if text.count("\nEQUIPMENT = True\n") != 1:
+        raise RuntimeError(f"{motion}: no line 'EQUIPMENT = True' to switch off")
+    motion.write_text(text.replace("\nEQUIPMENT = True\n", "\nEQUIPMENT = False\n"), "utf-8")
+    return directory
+
+
+def equipment_cost(repeats: int, rounds: int) -> dict:
+    """(e): the founding case with and without the equipment compiled in, and the WSP case."""
+    times = {"shipped": [], "seed": [], "wsp": []}
+    with tempfile.TemporaryDirectory(prefix="brakewave-seed-kernel-") as tmp:
+        seed_source = seed_model_copy(Path(tmp))
+        # Compile both on disk first: code freshly compiled in the process that times it runs
+        # 10-25 % faster on the founding case than the same code loaded from numba's cache
+        # (measured), and users always run the cached code.
+        for source in (SOURCE, seed_source):
+            _engine_times(source, [FOUNDING_CASE, WSP_CASE], 1)
+        for _ in range(rounds):  # alternated, so that a change of machine load hits both
+            shipped = _engine_times(SOURCE, [FOUNDING_CASE, WSP_CASE], repeats)
+            seed = _engine_times(seed_source, [FOUNDING_CASE], repeats)
+            times["shipped"] += shipped[FOUNDING_CASE]["times_s"]
+            times["wsp"] += shipped[WSP_CASE]["times_s"]
+            times["seed"] += seed[FOUNDING_CASE]["times_s"]
+    if seed[FOUNDING_CASE]["steps"] != shipped[FOUNDING_CASE]["steps"]:
+        raise RuntimeError("the seed model's kernel took other steps than the shipped one")
+    median = {key: statistics.median(values) for key, values in times.items()}
+    fastest = {key: min(values) for key, values in times.items()}
+    return {
+        "case": FOUNDING_CASE,
+        "wsp_case": WSP_CASE,
+        "repeats": repeats * rounds,
+        "shipped_median_s": median["shipped"],
+        "seed_model_median_s": median["seed"],
+        "wsp_median_s": median["wsp"],
+        "shipped_min_s": fastest["shipped"],
+        "seed_model_min_s": fastest["seed"],
+        "wsp_min_s": fastest["wsp"],
+        "unused_equipment_cost_median": median["shipped"] / median["seed"] - 1.0,
+        "unused_equipment_cost_min": fastest["shipped"] / fastest["seed"] - 1.0,
+        "wsp_over_founding_median": median["wsp"] / median["shipped"],
+        "wsp_over_founding_min": fastest["wsp"] / fastest["shipped"],
+        "steps": shipped[FOUNDING_CASE]["steps"],
+        "wsp_steps": shipped[WSP_CASE]["steps"],
+        "wsp_rejected_steps": shipped[WSP_CASE]["rejected_steps"],
+        "wsp_simulated_time_s": shipped[WSP_CASE]["simulated_time_s"],
+    }
+
+
 def fitted_exponent(rows: list[dict], key: str) -> float:
     """Exponent p of a least-squares fit ``key ∝ n^p`` over the rows."""
     n = np.array([r["vehicles"] for r in rows], float)
@@ -216,6 +294,25 @@ def print_report(report: dict) -> None:
         f"fitted exponent: time per simulated second ∝ n^{f['time_per_simulated_s']:.2f}; "
         f"time per step ∝ n^{f['time_per_step']:.2f}; steps ∝ n^{f['steps']:.2f}"
     )
+    e = report["equipment"]
+    print()
+    print(f"(e) brake equipment beyond the seed model, fast engine alone, {e['repeats']} runs each")
+    print(
+        f"    {e['case']}, seed model's kernel: {1e3 * e['seed_model_median_s']:7.2f} ms median "
+        f"(fastest {1e3 * e['seed_model_min_s']:.2f})"
+    )
+    print(
+        f"    {e['case']}, shipped kernel:      {1e3 * e['shipped_median_s']:7.2f} ms median "
+        f"(fastest {1e3 * e['shipped_min_s']:.2f}); unused equipment costs "
+        f"{100 * e['unused_equipment_cost_median']:+.1f} % "
+        f"({100 * e['unused_equipment_cost_min']:+.1f} % fastest)"
+    )
+    print(
+        f"    {e['wsp_case']}:           {1e3 * e['wsp_median_s']:7.2f} ms median "
+        f"(fastest {1e3 * e['wsp_min_s']:.2f}), {e['wsp_steps']} steps over "
+        f"{e['wsp_simulated_time_s']:.1f} s: {e['wsp_over_founding_median']:.2f}× the founding "
+        f"case ({e['wsp_over_founding_min']:.2f}× fastest)"
+    )
     print(
         f"machine: {report['machine']['cpu_count']} cores, {report['machine']['processor']}, "
         f"Python {report['machine']['python']}"
@@ -235,6 +332,8 @@ def main() -> None:
     rows = scaling(sizes, 5 if args.quick else 7)
     for r in rows:
         r["time_per_step_s"] = r["engine_median_s"] / r["steps"]
+    print("timing the brake equipment (a copy of the package compiles once) …", flush=True)
+    equipment = equipment_cost(repeats, 2 if args.quick else 3)
     report = {
         "machine": machine(),
         "founding_case": founding,
@@ -244,6 +343,7 @@ def main() -> None:
             "time_per_step": fitted_exponent(rows, "time_per_step_s"),
             "steps": fitted_exponent(rows, "steps"),
         },
+        "equipment": equipment,
     }
     print_report(report)
     args.output.write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")

@@ -223,15 +223,31 @@ def _attempt(
     return error_norm(y, y1, err, atol, rtol)
 
 
+MAX_PREALLOCATED_BYTES = 1 << 26
+"""Cap on the output states reserved up front (64 MiB); beyond it the arrays grow by doubling."""
+
+
+def sample_capacity(t0: float, t_end: float, output_step: float, m: int) -> int:
+    """Rows to reserve for the output samples: one per output time up to ``t_end`` and the
+    last state, at most :data:`MAX_PREALLOCATED_BYTES` of states of ``m`` components.
+
+    The rows are reserved, not written (``np.empty``): the pages of rows never written are
+    never touched, so a long time limit costs address space only. Zero-filled arrays grown by
+    doubling from 1024 rows cost the founding case about a fifth of its run time in page
+    faults (measured)."""
+    rows = int((t_end - t0) / output_step) + 2
+    return max(16, min(rows, MAX_PREALLOCATED_BYTES // (8 * m)))
+
+
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
 def _grow(times, states, stucks, directions):
     """The output sample arrays, doubled in length (the first rows copied)."""
     size = 2 * times.shape[0]
     count = times.shape[0]
-    grown_times = np.zeros(size)
-    grown_states = np.zeros((size, states.shape[1]))
-    grown_stucks = np.zeros((size, stucks.shape[1]), np.int64)
-    grown_directions = np.zeros((size, directions.shape[1]))
+    grown_times = np.empty(size)
+    grown_states = np.empty((size, states.shape[1]))
+    grown_stucks = np.empty((size, stucks.shape[1]), np.int64)
+    grown_directions = np.empty((size, directions.shape[1]))
     for r in range(count):  # explicit loops: slice assignment costs seconds of compilation
         grown_times[r] = times[r]
         for c in range(states.shape[1]):
@@ -272,9 +288,12 @@ def integrate(
     output_step,
     max_steps,
     corners,
+    capacity,
 ):
     """Integrate the train from (t0, y0) until it stops or ``t_end``; see the module doc.
-    No step crosses one of the sorted ``corners`` (kinks of the brake forces in time)."""
+    No step crosses one of the sorted ``corners`` (kinks of the brake forces in time). The
+    output arrays start with ``capacity`` rows (:func:`sample_capacity`) and double when full;
+    the first ``n_out`` rows are written."""
     model = (veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)
     m = y0.shape[0]
     cpl = model[4]
@@ -293,11 +312,10 @@ def integrate(
             direction[i] = -1.0
     peaks = np.zeros((4, max(n - 1, 1)))
     stop_time = np.full(n, np.nan)
-    cap = 1024
-    times = np.zeros(cap)
-    states = np.zeros((cap, m))
-    stucks = np.zeros((cap, n), np.int64)
-    directions = np.zeros((cap, n))
+    times = np.empty(capacity)  # uninitialised: only the rows written are touched
+    states = np.empty((capacity, m))
+    stucks = np.empty((capacity, n), np.int64)
+    directions = np.empty((capacity, n))
 
     t = t0
     _put_sample(times, states, stucks, directions, 0, t, y, stuck, direction)
@@ -434,15 +452,20 @@ def integrate(
     )  # fmt: skip
 
 
-def run(problem) -> RawSolution:
-    """Integrate an assembled :class:`~brakewave.assembly.Problem` with the fast engine."""
+def run(problem, capacity: int | None = None) -> RawSolution:
+    """Integrate an assembled :class:`~brakewave.assembly.Problem` with the fast engine.
+    ``capacity``: output rows to reserve (default :func:`sample_capacity`)."""
     p = problem
+    if capacity is None:
+        capacity = sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size)
     (t, y, stuck, direction, n_out, peaks, stop_time, status, accepted, rejected, nfev, t_last,
      failure_component) = integrate(
-        p.y0, p.t0, p.t_end, p.n, *p.model, p.atol, p.rtol, p.output_step, p.max_steps, p.corners
+        p.y0, p.t0, p.t_end, p.n, *p.model, p.atol, p.rtol, p.output_step, p.max_steps, p.corners,
+        capacity
     )  # fmt: skip
-    # The sample arrays are oversized (grown by doubling): keep the rows written, as copies.
-    t, y, stuck, direction = (a[:n_out].copy() for a in (t, y, stuck, direction))
+    # The rows written, as views: a copy would touch their pages once more, and the rows
+    # reserved beyond them were never touched (sample_capacity).
+    t, y, stuck, direction = (a[:n_out] for a in (t, y, stuck, direction))
     peaks = peaks[:, : p.n - 1].copy()
     return RawSolution(
         t=t,

@@ -37,6 +37,7 @@ from brakewave.physics.brakes import (
     CONSTANT,
     CURVE,
     curve_value,
+    disc_brake_force,
     friction_brake_force,
     pressure_fraction,
     track_brake_force,
@@ -45,6 +46,7 @@ from brakewave.physics.coupling import coupling_force, hysteresis_rate
 from brakewave.physics.resistance import GRAVITY, running_resistance
 
 __all__ = [
+    "EQUIPMENT",
     "N_VEHICLE_PARAMS",
     "evaluate_forces",
     "evaluate_samples",
@@ -55,6 +57,14 @@ __all__ = [
     "train_rhs",
     "vehicle_positions",
 ]
+
+EQUIPMENT = True
+"""Compile the brake equipment beyond the seed model into :func:`rhs_kernel`: the high-power
+stage of position R, friction laws other than constant pad friction (tread blocks, μ(v)
+tables), wheel-slide protection and adhesion, track and eddy-current brakes. Always True in
+the package. ``benchmarks/run_benchmarks.py`` compiles a copy of the package with it False
+(the seed model's kernel, which numba prunes to eq. (1)–(2)) to measure what the equipment
+costs the founding case when it is unused (budget: 10 %)."""
 
 # Column layout of one vehicle's parameter row (assembly.py fills it).
 V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = range(8)
@@ -160,26 +170,31 @@ def rhs_kernel(
         p = veh[i, V_PMAX] * pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
         v = y[n + i]
         speed = abs(v)
-        if speed > veh[i, V_HP_SPEED]:  # position R, high-power stage (factor 1 otherwise)
+        if EQUIPMENT and speed > veh[i, V_HP_SPEED]:  # position R, high-power stage
             p *= veh[i, V_HP_FACTOR]
         pressure_out[i] = p
-        law = int(veh[i, V_LAW])
-        k1 = veh[i, V_FRICTION]
-        if law == CURVE:
-            k1 = curve_value(veh, i, V_CURVE_COUNT, V_CURVE, CURVE_WIDTH, speed)
-            law = CONSTANT
-        k = (k1, veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
-        demand = friction_brake_force(
-            p,
-            speed,
-            veh[i, V_AREA],
-            veh[i, V_OPPOSING],
-            veh[i, V_GAIN],
-            veh[i, V_ELEMENT_GAIN],
-            law,
-            k,
-        )
-        if wsp and veh[i, V_WSP_UTIL] > 0.0:
+        if EQUIPMENT:
+            law = int(veh[i, V_LAW])
+            k1 = veh[i, V_FRICTION]
+            if law == CURVE:
+                k1 = curve_value(veh, i, V_CURVE_COUNT, V_CURVE, CURVE_WIDTH, speed)
+                law = CONSTANT
+            k = (k1, veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
+            demand = friction_brake_force(
+                p,
+                speed,
+                veh[i, V_AREA],
+                veh[i, V_OPPOSING],
+                veh[i, V_GAIN],
+                veh[i, V_ELEMENT_GAIN],
+                law,
+                k,
+            )
+        else:  # the seed model's disc brake, eq. (2), with constant pad friction
+            demand = disc_brake_force(
+                p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN], veh[i, V_FRICTION]
+            )
+        if EQUIPMENT and wsp and veh[i, V_WSP_UTIL] > 0.0:
             place = position - veh[i, V_OFFSET]  # track position of the vehicle's centre
             if veh[i, V_ADH_DX] > 0.0:  # a field along the track
                 mu = available_adhesion(
@@ -190,9 +205,10 @@ def rhs_kernel(
             mu *= section_factor(place, veh, i, V_ADH_SECTIONS, V_ADH_SECTION, SECTION_WIDTH)
             demand = min(demand, y[4 * n + 2 + i], mu * veh[i, V_MASS] * GRAVITY)
             available_out[i] = mu  # (left at NaN, its initial value, without WSP)
-        used_out[i] = demand
         brake = demand
-        if veh[i, V_MG_FORCE] > 0.0:
+        if EQUIPMENT:
+            used_out[i] = demand
+        if EQUIPMENT and veh[i, V_MG_FORCE] > 0.0:
             mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
             brake += track_brake_force(
                 t, speed, veh[i, V_MG_START], veh[i, V_MG_FORCE], veh[i, V_MG_RELEASE], mu
@@ -223,7 +239,7 @@ def rhs_kernel(
     dydt[stage, 4 * n - 1] = resistance_power
     dydt[stage, 4 * n] = gravity_power
     dydt[stage, 4 * n + 1] = coupling_power
-    if wsp:  # WSP force limits, dL/dt = (η A − L)/τ
+    if EQUIPMENT and wsp:  # WSP force limits, dL/dt = (η A − L)/τ
         for i in range(n):
             rate = 0.0
             if veh[i, V_WSP_UTIL] > 0.0:
@@ -302,13 +318,13 @@ def evaluate_samples(t, y, stuck, direction, n, model):
     the adhesion used and available at each output sample (rows of ``y``), from the same
     right-hand side the engines integrate."""
     nt = t.shape[0]
-    used = np.zeros((nt, n))
-    available = np.zeros((nt, n))
-    acceleration = np.zeros((nt, n))
-    coupling = np.zeros((nt, max(n - 1, 1)))
-    brake = np.zeros((nt, n))
-    pressure = np.zeros((nt, n))
-    gravity = np.zeros((nt, n))
+    used = np.empty((nt, n))  # every element is written below (no zero-fill pass)
+    available = np.empty((nt, n))
+    acceleration = np.empty((nt, n))
+    coupling = np.empty((nt, max(n - 1, 1)))
+    brake = np.empty((nt, n))
+    pressure = np.empty((nt, n))
+    gravity = np.empty((nt, n))
     dydt = np.zeros((1, y.shape[1]))
     out = force_buffers(n)
     veh = model[0]
