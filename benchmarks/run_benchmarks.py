@@ -216,6 +216,9 @@ def equipment_cost(repeats: int, rounds: int) -> dict:
         "unused_equipment_cost_min": fastest["shipped"] / fastest["seed"] - 1.0,
         "wsp_over_founding_median": median["wsp"] / median["shipped"],
         "wsp_over_founding_min": fastest["wsp"] / fastest["shipped"],
+        "wsp_over_founding_per_simulated_s": (median["wsp"] / shipped[WSP_CASE]["simulated_time_s"])
+        / (median["shipped"] / shipped[FOUNDING_CASE]["simulated_time_s"]),
+        "simulated_time_s": shipped[FOUNDING_CASE]["simulated_time_s"],
         "steps": shipped[FOUNDING_CASE]["steps"],
         "wsp_steps": shipped[WSP_CASE]["steps"],
         "wsp_rejected_steps": shipped[WSP_CASE]["rejected_steps"],
@@ -311,7 +314,9 @@ def print_report(report: dict) -> None:
         f"    {e['wsp_case']}:           {1e3 * e['wsp_median_s']:7.2f} ms median "
         f"(fastest {1e3 * e['wsp_min_s']:.2f}), {e['wsp_steps']} steps over "
         f"{e['wsp_simulated_time_s']:.1f} s: {e['wsp_over_founding_median']:.2f}× the founding "
-        f"case ({e['wsp_over_founding_min']:.2f}× fastest)"
+        f"case ({e['wsp_over_founding_min']:.2f}× fastest; "
+        f"{e['wsp_over_founding_per_simulated_s']:.2f}× per simulated second, the founding case "
+        f"stopping after {e['simulated_time_s']:.1f} s)"
     )
     print(
         f"machine: {report['machine']['cpu_count']} cores, {report['machine']['processor']}, "

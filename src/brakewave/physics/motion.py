@@ -66,24 +66,33 @@ the package. ``benchmarks/run_benchmarks.py`` compiles a copy of the package wit
 (the seed model's kernel, which numba prunes to eq. (1)–(2)) to measure what the equipment
 costs the founding case when it is unused (budget: 10 %)."""
 
-# Column layout of one vehicle's parameter row (assembly.py fills it).
+# Column layout of one vehicle's parameter row (assembly.py fills it). What the right-hand
+# side reads for every vehicle comes first: the seed model's parameters, then the switches of
+# the other equipment (read even when it is unused), so that a vehicle costs two cache lines
+# of its row, not five; the tables follow. (At 200 vehicles, switches further down the row
+# cost about 8 % of the engine's time.)
 V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = range(8)
 V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
-V_LAW, V_ELEMENT_GAIN, V_K2, V_K3, V_K4, V_K5 = range(13, 19)
-"""V_FRICTION holds k1 (μ of a constant law); V_K2 … V_K5 the Karwatzki terms (brakes.py)."""
+V_LAW, V_HP_SPEED, V_MG_FORCE, V_WSP_UTIL = range(13, 17)
+"""Friction law (brakes.py); position R's high-power stage acts above V_HP_SPEED (∞: none);
+track or eddy-current brake force (0: none); WSP utilisation η (0: no WSP limit)."""
+V_HP_FACTOR, V_ELEMENT_GAIN, V_K2, V_K3, V_K4, V_K5 = range(17, 23)
+"""Position R: pressure factor (1: none). V_FRICTION holds k1 (μ of a constant law); V_K2 …
+V_K5 the Karwatzki terms (brakes.py)."""
 CURVE_WIDTH = MAX_CURVE_POINTS
-V_CURVE_COUNT = 19
-V_CURVE = 20  # pad μ(v): speeds in V_CURVE … +CURVE_WIDTH, then the values
-V_MG_FORCE, V_MG_START, V_MG_RELEASE, V_MG_COUNT = range(20 + 2 * CURVE_WIDTH, 24 + 2 * CURVE_WIDTH)
-V_MG_CURVE = 24 + 2 * CURVE_WIDTH  # track-brake μ(v), same layout
-V_WSP_UTIL = V_MG_CURVE + 2 * CURVE_WIDTH  # WSP utilisation η (0: no WSP limit)
-V_WSP_TAU, V_ADH_MEAN, V_ADH_DT, V_ADH_SECTIONS = range(V_WSP_UTIL + 1, V_WSP_UTIL + 5)
+V_CURVE_COUNT = 23
+V_CURVE = 24  # pad μ(v): speeds in V_CURVE … +CURVE_WIDTH, then the values
+V_MG_START, V_MG_RELEASE, V_MG_COUNT = range(
+    V_CURVE + 2 * CURVE_WIDTH, V_CURVE + 2 * CURVE_WIDTH + 3
+)
+V_MG_CURVE = V_MG_COUNT + 1  # track-brake μ(v), same layout
+V_WSP_TAU, V_ADH_MEAN, V_ADH_DT, V_ADH_SECTIONS = range(
+    V_MG_CURVE + 2 * CURVE_WIDTH, V_MG_CURVE + 2 * CURVE_WIDTH + 4
+)
 SECTION_WIDTH = 8
-V_ADH_SECTION = V_WSP_UTIL + 5  # section starts, ends, factors (SECTION_WIDTH each)
-V_HP_FACTOR = V_ADH_SECTION + 3 * SECTION_WIDTH  # position R: pressure factor (1: none)
-V_HP_SPEED = V_HP_FACTOR + 1  # … above this speed
-V_ADH_DX = V_HP_SPEED + 1  # adhesion field along the track: grid step [m] (0: in time)
-V_ADH_X0 = V_ADH_DX + 1  # … and the track position of its first sample [m]
+V_ADH_SECTION = V_ADH_SECTIONS + 1  # section starts, ends, factors (SECTION_WIDTH each)
+V_ADH_DX = V_ADH_SECTION + 3 * SECTION_WIDTH  # adhesion field along the track: grid step [m]
+V_ADH_X0 = V_ADH_DX + 1  # … and the track position of its first sample [m] (0: in time)
 N_VEHICLE_PARAMS = V_ADH_X0 + 1
 
 
@@ -173,8 +182,12 @@ def rhs_kernel(
         if EQUIPMENT and speed > veh[i, V_HP_SPEED]:  # position R, high-power stage
             p *= veh[i, V_HP_FACTOR]
         pressure_out[i] = p
-        if EQUIPMENT:
-            law = int(veh[i, V_LAW])
+        law = int(veh[i, V_LAW]) if EQUIPMENT else CONSTANT
+        if law == CONSTANT:  # the seed model's disc brake, eq. (2), constant pad friction
+            demand = disc_brake_force(
+                p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN], veh[i, V_FRICTION]
+            )
+        else:
             k1 = veh[i, V_FRICTION]
             if law == CURVE:
                 k1 = curve_value(veh, i, V_CURVE_COUNT, V_CURVE, CURVE_WIDTH, speed)
@@ -189,10 +202,6 @@ def rhs_kernel(
                 veh[i, V_ELEMENT_GAIN],
                 law,
                 k,
-            )
-        else:  # the seed model's disc brake, eq. (2), with constant pad friction
-            demand = disc_brake_force(
-                p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN], veh[i, V_FRICTION]
             )
         if EQUIPMENT and wsp and veh[i, V_WSP_UTIL] > 0.0:
             place = position - veh[i, V_OFFSET]  # track position of the vehicle's centre
