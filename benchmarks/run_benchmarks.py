@@ -15,8 +15,9 @@ It measures, after a warm-up (numba compiles once and caches on disk):
 (d) accepted and rejected steps of every run;
 (e) what the brake equipment beyond the seed model costs: the founding case with the shipped
     kernel against a copy of the package compiled with ``brakewave.physics.motion.EQUIPMENT =
-    False`` (the seed model's kernel), and the 10-coach WSP case with random adhesion
-    ``coaches-10x30t-wsp`` against the founding case; each in fresh processes
+    False`` (the seed model's kernel), and the 10-coach WSP cases with random adhesion
+    ``coaches-10x30t-wsp`` (in time, with a leafy stretch) and ``coaches-10x30t-wsp-track``
+    (along the track) against the founding case; each in fresh processes
     (``benchmarks/time_engine.py``), alternated over a few rounds.
 
 It prints a table and writes ``benchmarks/results.json``. Timings are wall-clock
@@ -48,7 +49,8 @@ from brakewave.engines import fast, reference  # noqa: E402
 from brakewave.io import parse_scenario  # noqa: E402
 
 FOUNDING_CASE = "coaches-10x30t"
-WSP_CASE = "coaches-10x30t-wsp"
+WSP_CASES = ("coaches-10x30t-wsp", "coaches-10x30t-wsp-track")
+"""10-coach WSP cases with random adhesion: in time with a leafy stretch, and along the track."""
 SOURCE = HERE.parent / "src"
 TRAIN_SIZES = (10, 25, 50, 100, 200)
 
@@ -183,46 +185,53 @@ def seed_model_copy(directory: Path) -> Path:
 
 
 def equipment_cost(repeats: int, rounds: int) -> dict:
-    """(e): the founding case with and without the equipment compiled in, and the WSP case."""
-    times = {"shipped": [], "seed": [], "wsp": []}
+    """(e): the founding case with and without the equipment compiled in, and the WSP cases."""
+    shipped_cases = [FOUNDING_CASE, *WSP_CASES]
+    times = {case: [] for case in shipped_cases} | {"seed": []}
     with tempfile.TemporaryDirectory(prefix="brakewave-seed-kernel-") as tmp:
         seed_source = seed_model_copy(Path(tmp))
-        # Compile both on disk first: code freshly compiled in the process that times it runs
+        # Compile both on disk first: code freshly compiled in the process that times it ran
         # 10-25 % faster on the founding case than the same code loaded from numba's cache
-        # (measured), and users always run the cached code.
+        # (page faults, benchmarks/README.md), and users always run the cached code.
         for source in (SOURCE, seed_source):
-            _engine_times(source, [FOUNDING_CASE, WSP_CASE], 1)
+            _engine_times(source, shipped_cases, 1)
         for _ in range(rounds):  # alternated, so that a change of machine load hits both
-            shipped = _engine_times(SOURCE, [FOUNDING_CASE, WSP_CASE], repeats)
+            shipped = _engine_times(SOURCE, shipped_cases, repeats)
             seed = _engine_times(seed_source, [FOUNDING_CASE], repeats)
-            times["shipped"] += shipped[FOUNDING_CASE]["times_s"]
-            times["wsp"] += shipped[WSP_CASE]["times_s"]
+            for case in shipped_cases:
+                times[case] += shipped[case]["times_s"]
             times["seed"] += seed[FOUNDING_CASE]["times_s"]
     if seed[FOUNDING_CASE]["steps"] != shipped[FOUNDING_CASE]["steps"]:
         raise RuntimeError("the seed model's kernel took other steps than the shipped one")
     median = {key: statistics.median(values) for key, values in times.items()}
     fastest = {key: min(values) for key, values in times.items()}
+    founding_rate = median[FOUNDING_CASE] / shipped[FOUNDING_CASE]["simulated_time_s"]
     return {
         "case": FOUNDING_CASE,
-        "wsp_case": WSP_CASE,
         "repeats": repeats * rounds,
-        "shipped_median_s": median["shipped"],
+        "shipped_median_s": median[FOUNDING_CASE],
         "seed_model_median_s": median["seed"],
-        "wsp_median_s": median["wsp"],
-        "shipped_min_s": fastest["shipped"],
+        "shipped_min_s": fastest[FOUNDING_CASE],
         "seed_model_min_s": fastest["seed"],
-        "wsp_min_s": fastest["wsp"],
-        "unused_equipment_cost_median": median["shipped"] / median["seed"] - 1.0,
-        "unused_equipment_cost_min": fastest["shipped"] / fastest["seed"] - 1.0,
-        "wsp_over_founding_median": median["wsp"] / median["shipped"],
-        "wsp_over_founding_min": fastest["wsp"] / fastest["shipped"],
-        "wsp_over_founding_per_simulated_s": (median["wsp"] / shipped[WSP_CASE]["simulated_time_s"])
-        / (median["shipped"] / shipped[FOUNDING_CASE]["simulated_time_s"]),
+        "unused_equipment_cost_median": median[FOUNDING_CASE] / median["seed"] - 1.0,
+        "unused_equipment_cost_min": fastest[FOUNDING_CASE] / fastest["seed"] - 1.0,
         "simulated_time_s": shipped[FOUNDING_CASE]["simulated_time_s"],
         "steps": shipped[FOUNDING_CASE]["steps"],
-        "wsp_steps": shipped[WSP_CASE]["steps"],
-        "wsp_rejected_steps": shipped[WSP_CASE]["rejected_steps"],
-        "wsp_simulated_time_s": shipped[WSP_CASE]["simulated_time_s"],
+        "wsp": {
+            case: {
+                "median_s": median[case],
+                "min_s": fastest[case],
+                "over_founding_median": median[case] / median[FOUNDING_CASE],
+                "over_founding_min": fastest[case] / fastest[FOUNDING_CASE],
+                "over_founding_per_simulated_s": median[case]
+                / shipped[case]["simulated_time_s"]
+                / founding_rate,
+                "steps": shipped[case]["steps"],
+                "rejected_steps": shipped[case]["rejected_steps"],
+                "simulated_time_s": shipped[case]["simulated_time_s"],
+            }
+            for case in WSP_CASES
+        },
     }
 
 
@@ -310,14 +319,14 @@ def print_report(report: dict) -> None:
         f"{100 * e['unused_equipment_cost_median']:+.1f} % "
         f"({100 * e['unused_equipment_cost_min']:+.1f} % fastest)"
     )
-    print(
-        f"    {e['wsp_case']}:           {1e3 * e['wsp_median_s']:7.2f} ms median "
-        f"(fastest {1e3 * e['wsp_min_s']:.2f}), {e['wsp_steps']} steps over "
-        f"{e['wsp_simulated_time_s']:.1f} s: {e['wsp_over_founding_median']:.2f}× the founding "
-        f"case ({e['wsp_over_founding_min']:.2f}× fastest; "
-        f"{e['wsp_over_founding_per_simulated_s']:.2f}× per simulated second, the founding case "
-        f"stopping after {e['simulated_time_s']:.1f} s)"
-    )
+    for case, w in e["wsp"].items():
+        print(
+            f"    {case}: {1e3 * w['median_s']:7.2f} ms median (fastest {1e3 * w['min_s']:.2f}), "
+            f"{w['steps']} steps over {w['simulated_time_s']:.1f} s: "
+            f"{w['over_founding_median']:.2f}× the founding case "
+            f"({w['over_founding_min']:.2f}× fastest; {w['over_founding_per_simulated_s']:.2f}× "
+            f"per simulated second, the founding case stopping after {e['simulated_time_s']:.1f} s)"
+        )
     print(
         f"machine: {report['machine']['cpu_count']} cores, {report['machine']['processor']}, "
         f"Python {report['machine']['python']}"
