@@ -153,3 +153,18 @@ count = 2
         parse_scenario(text, file="both.toml")
     message = str(excinfo.value)
     assert "both.toml" in message and "correlation_distance" in message
+
+
+def test_steps_end_at_the_edges_of_a_degraded_stretch(wsp_scenario, wsp_run):
+    """The adhesion jumps at the leafy stretch's edges: the fast engine ends a step just before
+    each vehicle reaches one (as on the corners in time), so no step is rejected for crossing
+    it and the peaks are closer to a tight-tolerance run than the error control alone left them
+    (331 rejected steps and a peak-tension error of 0.016 % before)."""
+    assert wsp_run.stats.rejected_steps < 150
+    tight = bw.simulate(
+        wsp_scenario.model_copy(
+            update={"solver": wsp_scenario.solver.model_copy(update={"tolerance": 1e-9})}
+        )
+    )
+    for key in ("max_tension", "max_compression", "stopping_distance"):
+        assert_allclose(wsp_run.summary()[key], tight.summary()[key], rtol=1e-4, err_msg=key)

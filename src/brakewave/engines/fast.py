@@ -2,7 +2,9 @@
 
 The loop takes adaptive Dormand–Prince steps (:mod:`brakewave.numerics.dopri`) over the train's
 right-hand side (:func:`brakewave.physics.motion.train_rhs`); no step crosses a corner of the
-brake forces in time (``Problem.corners``). After every accepted step it
+brake forces in time (``Problem.corners``), and a step that would carry a vehicle with WSP
+across the edge of a degraded stretch ends just before it (:func:`_to_next_edge`). After every
+accepted step it
 
 1. looks for vehicles whose speed crossed zero, and for stuck vehicles whose brake stopped
    holding them; if any, it cuts the step back to the earliest such event (located on the dense
@@ -44,6 +46,11 @@ from brakewave.numerics.dopri import (
 )
 from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import (
+    SECTION_WIDTH,
+    V_ADH_SECTION,
+    V_ADH_SECTIONS,
+    V_OFFSET,
+    V_WSP_UTIL,
     evaluate_forces,
     force_buffers,
     holding_margin,
@@ -59,6 +66,57 @@ _MAX_STALLED_EVENTS = 1000
 instant) before the run fails as a step-size collapse instead of looping."""
 _PEAK_BISECTIONS = 20
 """Enough for a peak: near an extremum the force error is quadratic in the time error."""
+_EDGE_SHORTFALL = 1e-3
+"""A step aimed at the edge of a degraded stretch ends this share of it short of the predicted
+crossing (:func:`_to_next_edge`), so that the prediction's error does not carry it across."""
+_EDGE_CLOSE = 1e-9
+"""[s] A vehicle this close in time to an edge crosses it in an ordinary step."""
+
+
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def _time_to_reach(distance, v, a):
+    """Smallest τ > 0 with v·τ + a·τ²/2 = ``distance`` (inf if there is none)."""
+    if a == 0.0:
+        return distance / v if v != 0.0 and distance / v > 0.0 else np.inf
+    disc = v * v + 2.0 * a * distance
+    if disc < 0.0:
+        return np.inf
+    q = -0.5 * (v + np.sqrt(disc)) if v >= 0.0 else -0.5 * (v - np.sqrt(disc))
+    # the roots of (a/2)·τ² + v·τ − distance: q / (a/2) and −distance / q (stable forms)
+    best = np.inf
+    for tau in (q / (0.5 * a), -distance / q if q != 0.0 else np.inf):
+        if 0.0 < tau < best:
+            best = tau
+    return best
+
+
+@njit(cache=True, error_model="numpy", fastmath=FASTMATH)
+def _to_next_edge(y, k, n, veh, h):
+    """``h``, or less, so that the step ends just before a vehicle limited by its adhesion
+    reaches the next edge of a degraded stretch (``[[track.adhesion.sections]]``), predicted
+    from the vehicle's speed and its acceleration ``k[0]`` at the step's start. The adhesion
+    jumps there; a step across the jump is rejected until it is short, while a step that
+    starts at the edge is not (the edges in space play the part of the corners in time)."""
+    if y.shape[0] <= 4 * n + 2:  # no vehicle is adhesion-limited
+        return h
+    position = y[0]
+    for i in range(n):
+        if i > 0:
+            position += y[i]
+        if veh[i, V_WSP_UTIL] <= 0.0:
+            continue
+        place = position - veh[i, V_OFFSET]
+        v, a = y[n + i], k[0, n + i]
+        reach = abs(v) * h + 0.5 * abs(a) * h * h  # farthest the vehicle can get in h
+        for s in range(int(veh[i, V_ADH_SECTIONS])):
+            start = veh[i, V_ADH_SECTION + s]
+            end = veh[i, V_ADH_SECTION + SECTION_WIDTH + s]
+            for edge in (start, end):
+                if abs(edge - place) < reach:
+                    tau = _time_to_reach(edge - place, v, a)
+                    if tau > _EDGE_CLOSE and tau < h:
+                        h = tau * (1.0 - _EDGE_SHORTFALL)
+    return h
 
 
 @njit(cache=True, error_model="numpy", fastmath=FASTMATH)
@@ -356,6 +414,7 @@ def integrate(
             corner += 1
         if corner < corners.shape[0]:
             h = min(h, corners[corner] - t)
+        h = _to_next_edge(y, k, n, veh, h)
         if h < 1e-12 * max(1.0, abs(t)):
             status = 3
             break

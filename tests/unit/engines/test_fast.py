@@ -38,3 +38,31 @@ def test_outputs_hold_only_the_rows_written() -> None:
     assert raw.t[0] == problem.t0 and np.isfinite(raw.y).all()
     assert raw.stuck[-1].all()  # the train stopped: its last sample is the standstill
     np.testing.assert_array_equal(raw.y[0], problem.y0)
+
+
+def test_time_to_reach_a_place_at_constant_speed_and_acceleration() -> None:
+    assert fast._time_to_reach(10.0, 5.0, 0.0) == 2.0
+    assert fast._time_to_reach(-10.0, 5.0, 0.0) == np.inf  # behind the vehicle
+    assert fast._time_to_reach(10.0, 0.0, 0.0) == np.inf  # at rest
+    np.testing.assert_allclose(fast._time_to_reach(10.0, 10.0, -1.0), 10.0 - np.sqrt(80.0))
+    assert fast._time_to_reach(60.0, 10.0, -1.0) == np.inf  # stops after 50 m
+    np.testing.assert_allclose(fast._time_to_reach(-10.0, -10.0, 1.0), 10.0 - np.sqrt(80.0))
+    np.testing.assert_allclose(fast._time_to_reach(8.0, 0.0, 1.0), 4.0)  # from rest
+
+
+def test_a_step_stops_short_of_the_next_edge_of_a_degraded_stretch() -> None:
+    """coaches-10x30t-wsp: leafy stretch from 800 to 1100 m, every coach with WSP."""
+    problem = assemble(bw.load_scenario("coaches-10x30t-wsp"))
+    n, veh = problem.n, problem.veh
+    y = problem.y0.copy()
+    k = np.zeros((7, y.size))  # no acceleration
+    place_of_front = y[0] - veh[0, fast.V_OFFSET]
+    y[0] += 799.0 - place_of_front  # the front coach 1 m before the stretch, at y[n]
+    tau = 1.0 / y[n]
+    np.testing.assert_allclose(fast._to_next_edge(y, k, n, veh, 1.0), tau * (1 - 1e-3))
+    assert fast._to_next_edge(y, k, n, veh, 0.5 * tau) == 0.5 * tau  # not reached in the step
+    y[0] += 2.0  # the front coach inside the stretch (its end 299 m ahead), the next 25 m off
+    assert fast._to_next_edge(y, k, n, veh, 0.2) == 0.2
+    np.testing.assert_allclose(fast._to_next_edge(y, k, n, veh, 1.0), 25.0 / y[n] * (1 - 1e-3))
+    founding = assemble(bw.load_scenario("coaches-10x30t"))  # no WSP: no edges
+    assert fast._to_next_edge(founding.y0, k[:, : founding.y0.size], 10, founding.veh, 3.0) == 3.0
