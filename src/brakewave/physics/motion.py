@@ -68,9 +68,9 @@ costs the founding case when it is unused (budget: 10 %)."""
 
 # Column layout of one vehicle's parameter row (assembly.py fills it). What the right-hand
 # side reads for every vehicle comes first: the seed model's parameters, then the switches of
-# the other equipment (read even when it is unused), so that a vehicle costs two cache lines
-# of its row, not five; the tables follow. (At 200 vehicles, switches further down the row
-# cost about 8 % of the engine's time.)
+# the other equipment (read even when it is unused), so that the hot path reads the first
+# 17 columns of a row and no more; the tables follow. (Moving the switches here from the far
+# end of the row made the 200-coach train about 3 % faster.)
 V_INERTIA, V_MASS, V_START, V_PMAX, V_AREA, V_OPPOSING, V_GAIN, V_FRICTION = range(8)
 V_RES_A, V_RES_B, V_RES_C, V_RES_DV, V_OFFSET = range(8, 13)
 V_LAW, V_HP_SPEED, V_MG_FORCE, V_WSP_UTIL = range(13, 17)
