@@ -193,8 +193,8 @@ def equipment_cost(repeats: int, rounds: int) -> dict:
         # Compile both on disk first: code freshly compiled in the process that times it ran
         # 10-25 % faster on the founding case than the same code loaded from numba's cache
         # (page faults, benchmarks/README.md), and users always run the cached code.
-        for source in (SOURCE, seed_source):
-            _engine_times(source, shipped_cases, 1)
+        _engine_times(SOURCE, shipped_cases, 1)
+        _engine_times(seed_source, [FOUNDING_CASE], 1)  # (it has no WSP: the founding case only)
         for _ in range(rounds):  # alternated, so that a change of machine load hits both
             shipped = _engine_times(SOURCE, shipped_cases, repeats)
             seed = _engine_times(seed_source, [FOUNDING_CASE], repeats)

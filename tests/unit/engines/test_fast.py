@@ -1,4 +1,5 @@
-"""The fast engine's output buffers: reserved for the time limit, grown when full."""
+"""The fast engine's output buffers (reserved for the time limit, grown when full) and its steps
+onto the edges of degraded stretches."""
 
 from __future__ import annotations
 
@@ -59,10 +60,14 @@ def test_a_step_stops_short_of_the_next_edge_of_a_degraded_stretch() -> None:
     place_of_front = y[0] - veh[0, fast.V_OFFSET]
     y[0] += 799.0 - place_of_front  # the front coach 1 m before the stretch, at y[n]
     tau = 1.0 / y[n]
-    np.testing.assert_allclose(fast._to_next_edge(y, k, n, veh, 1.0), tau * (1 - 1e-3))
+    np.testing.assert_allclose(
+        fast._to_next_edge(y, k, n, veh, 1.0), tau * (1 - fast._EDGE_SHORTFALL)
+    )
     assert fast._to_next_edge(y, k, n, veh, 0.5 * tau) == 0.5 * tau  # not reached in the step
     y[0] += 2.0  # the front coach inside the stretch (its end 299 m ahead), the next 25 m off
     assert fast._to_next_edge(y, k, n, veh, 0.2) == 0.2
-    np.testing.assert_allclose(fast._to_next_edge(y, k, n, veh, 1.0), 25.0 / y[n] * (1 - 1e-3))
+    np.testing.assert_allclose(
+        fast._to_next_edge(y, k, n, veh, 1.0), 25.0 / y[n] * (1 - fast._EDGE_SHORTFALL)
+    )
     founding = assemble(bw.load_scenario("coaches-10x30t"))  # no WSP: no edges
     assert fast._to_next_edge(founding.y0, k[:, : founding.y0.size], 10, founding.veh, 3.0) == 3.0
