@@ -15,6 +15,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0+unknown"
 
 from brakewave.errors import BrakewaveError, IntegrationError, ScenarioError
+from brakewave.io import list_cases, list_couplings, list_vehicles, load_coupling, load_vehicle
 from brakewave.results import Result
 from brakewave.scenario import BrakeCommand, Scenario, SolverSettings
 from brakewave.simulation import simulate
@@ -30,7 +31,12 @@ __all__ = [
     "SolverSettings",
     "Train",
     "__version__",
+    "list_cases",
+    "list_couplings",
+    "list_vehicles",
+    "load_coupling",
     "load_scenario",
+    "load_vehicle",
     "simulate",
 ]
 

@@ -34,7 +34,9 @@ class Metrics:
         Distance covered by the front vehicle [m] and time until the last vehicle stops [s];
         NaN if the train did not stop.
     vehicle_stopping_distance, vehicle_stopping_time : ndarray, shape (n,)
-        Each vehicle's distance covered [m] and time to rest [s].
+        Each vehicle's distance covered to rest [m], NaN for a vehicle still moving at the
+        end of a run that did not stop, and the time it last came to rest [s], NaN if it
+        never did.
     max_compression, max_tension : ndarray, shape (n − 1,)
         Peak compression and tension (magnitude) of each coupling [N], taken at every
         accepted step.
@@ -44,7 +46,9 @@ class Metrics:
         End of each vehicle's first filling phase and the time its brake force becomes
         positive [s] (NaN if never).
     all_forces_equal_time : float
-        Time from which every brake force is at its final value [s].
+        Time at which the last cylinder reaches its final pressure [s]: from then on the
+        brake forces change only through speed-dependent friction, position R's stage or the
+        wheel-slide protection (with constant pad friction, the seed's case, not at all).
     max_deceleration : ndarray, shape (n,)
         Largest deceleration of each vehicle over the output samples [m/s²], along its
         motion (−a·s with s its direction: braking while it rolls backwards counts too).
@@ -159,7 +163,8 @@ def compute_metrics(
     stopped = raw.status == 0
     x_command = _position_at(raw, command_time, n)
     x_end = _position_at(raw, raw.t[-1], n)
-    vehicle_distance = x_end - x_command
+    resting = np.ones(n, bool) if stopped else raw.stuck[-1] != 0  # held at the end
+    vehicle_distance = np.where(resting, x_end - x_command, np.nan)
     vehicle_time = raw.stop_time - command_time
     if stopped:
         stopping_time = float(np.max(vehicle_time))

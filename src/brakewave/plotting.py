@@ -138,8 +138,8 @@ def plot_coupling_forces(
         compression).
     ax : Axes, optional
         Axes to draw on; a new figure when omitted.
-    couplings : iterable of int, optional
-        Coupling numbers to draw, 1 … n−1 from the front [-]; all of them when omitted.
+    couplings : int or iterable of int, optional
+        Coupling number(s) to draw, 1 … n−1 from the front [-]; all of them when omitted.
 
     Returns
     -------
@@ -147,7 +147,10 @@ def plot_coupling_forces(
         The axes drawn on, force in [kN] against time [s].
     """
     force = np.asarray(result.coupling_force, dtype=float)
-    numbers = list(range(1, force.shape[1] + 1)) if couplings is None else list(couplings)
+    if couplings is None:
+        numbers = list(range(1, force.shape[1] + 1))
+    else:  # one number or several
+        numbers = [couplings] if isinstance(couplings, int | np.integer) else list(couplings)
     for j in numbers:
         if not 1 <= j <= force.shape[1]:
             raise ValueError(f"coupling {j} is outside the train (1 … {force.shape[1]})")

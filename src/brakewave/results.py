@@ -21,7 +21,28 @@ from brakewave.scenario import Scenario
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["Result", "SolverStats"]
+__all__ = ["COLUMN_UNITS", "Result", "SolverStats"]
+
+COLUMN_UNITS = {
+    "time": "s",
+    "vehicle": "-",
+    "coupling": "-",
+    "position": "m",
+    "speed": "m/s",
+    "acceleration": "m/s²",
+    "brake_cylinder_pressure": "Pa",
+    "brake_force": "N",
+    "adhesion_used": "-",
+    "adhesion_available": "-",
+    "coupling_force": "N",
+    "coupling_deflection": "m",
+    "max_compression": "N",
+    "max_compression_time": "s",
+    "max_tension": "N",
+    "max_tension_time": "s",
+}
+"""SI unit of every column of :meth:`Result.to_dataframe` and :meth:`Result.peaks_dataframe`
+(also in each frame's ``attrs["units"]``; docs/outputs.md)."""
 
 
 @dataclass(frozen=True)
@@ -35,7 +56,7 @@ class SolverStats:
     status: str
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(frozen=True, eq=False, repr=False)
 class Result:
     """Time series and metrics of one run (SI units).
 
@@ -78,6 +99,28 @@ class Result:
     metrics: Metrics
     stats: SolverStats
     provenance: dict[str, Any] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        """One line of key figures (the arrays are attributes; :meth:`summary` has more)."""
+        m = self.metrics
+        parts = [
+            f"scenario={self.scenario.name!r}",
+            f"engine={self.engine!r}",
+            f"tolerance={self.tolerance:g}",
+            f"vehicles={self.n_vehicles}",
+            f"samples={self.time.size} to {self.time[-1]:.2f} s",
+        ]
+        if m.stopped:
+            parts.append(f"stopped in {m.stopping_distance:.1f} m, {m.stopping_time:.2f} s")
+        else:
+            parts.append("not stopped")
+        if self.n_couplings:
+            jc, jt = int(np.argmax(m.max_compression)), int(np.argmax(m.max_tension))
+            parts.append(
+                f"max compression {m.max_compression[jc] / 1e3:.1f} kN (coupling {jc + 1})"
+            )
+            parts.append(f"max tension {m.max_tension[jt] / 1e3:.1f} kN (coupling {jt + 1})")
+        return f"Result({', '.join(parts)})"
 
     @property
     def n_vehicles(self) -> int:
@@ -143,10 +186,15 @@ class Result:
         return summary
 
     def peaks_dataframe(self) -> pd.DataFrame:
-        """Peak compression and tension of every coupling with their times."""
+        """Peak compression and tension of every coupling with their times: columns
+        ``coupling`` [-] (1 = front), ``max_compression`` [N], ``max_compression_time`` [s],
+        ``max_tension`` [N, magnitude], ``max_tension_time`` [s] (units also in
+        ``frame.attrs["units"]``)."""
         from brakewave.io.results_files import peaks_frame
 
-        return peaks_frame(self)
+        frame = peaks_frame(self)
+        frame.attrs["units"] = {name: COLUMN_UNITS[name] for name in frame.columns}
+        return frame
 
     def to_dataframe(self, table: Literal["vehicles", "couplings"] = "vehicles") -> pd.DataFrame:
         """Tidy table: one row per output time and vehicle (or coupling), SI units.
@@ -165,7 +213,7 @@ class Result:
             ``"couplings"``: ``time`` [s], ``coupling`` [-] (1 = front), ``coupling_force``
             [N] and ``coupling_deflection`` [m], positive in compression. The names are those
             of the attributes (and of ``vehicles.csv``, ``couplings.csv``); the units are not
-            part of them.
+            part of them but in ``frame.attrs["units"]`` (:data:`COLUMN_UNITS`).
 
         Raises
         ------
@@ -199,21 +247,26 @@ class Result:
             label: np.tile(np.arange(1, count + 1), nt),
         }
         data |= {name: values.reshape(-1) for name, values in columns.items()}
-        return pd.DataFrame(data)
+        frame = pd.DataFrame(data)
+        frame.attrs["units"] = {name: COLUMN_UNITS[name] for name in frame.columns}
+        return frame
 
-    def save(self, directory: str | Path) -> list[Path]:
+    def save(self, directory: str | Path, figures: bool = True) -> list[Path]:
         """Write tables, ``summary.json`` and figures into ``directory``; returns the paths.
         Everything is rendered in memory first, then each file is written atomically.
 
         The files: ``vehicles.csv``/``.parquet`` and ``couplings.csv``/``.parquet``
         (:meth:`to_dataframe`), ``summary.json`` (:meth:`summary`), ``peaks.csv``
-        (:meth:`peaks_dataframe`) and the figures of
-        :func:`brakewave.plotting.render_run_figures`. ``brakewave report DIR`` rebuilds the
-        HTML report from them."""
+        (:meth:`peaks_dataframe`) and, unless ``figures`` is False (drawing them takes most
+        of the time), the figures of :func:`brakewave.plotting.render_run_figures`.
+        ``brakewave report DIR`` rebuilds the HTML report from them."""
         from brakewave.io.results_files import render_run_outputs, write_payloads
-        from brakewave.plotting import render_run_figures
 
-        payloads = render_run_outputs(self) | render_run_figures(self)
+        payloads = render_run_outputs(self)
+        if figures:
+            from brakewave.plotting import render_run_figures
+
+            payloads |= render_run_figures(self)
         return write_payloads(directory, payloads)
 
     def plot_coupling_forces(self, ax=None, couplings=None):

@@ -188,10 +188,24 @@ class Scenario(Component):
     seed: int = Field(0, ge=0, strict=True, description="Seed of every random draw [-].")
     source_file: str | None = Field(None, description="File the scenario was read from.")
 
+    def __repr__(self) -> str:
+        """One line: name, composition, speed, command and solver (the fields hold the
+        rest; ``model_dump()`` all of it)."""
+        speed = self.initial_speed
+        command = self.brake_command
+        return (
+            f"Scenario(name={self.name!r}, train={self.train.composition()!r}, "
+            f"initial_speed={speed:.4g} m/s ({speed * 3.6:.4g} km/h), "
+            f"brake_command={command.kind!r} at {command.start_time:g} s, "
+            f"engine={self.solver.engine!r}, tolerance={self.solver.tolerance:g})"
+        )
+
+    __str__ = __repr__
+
     def updated(self, **changes: Any) -> Scenario:
         """A copy with ``changes`` to its top-level fields, validated like a scenario file:
         a bad value raises :class:`~brakewave.errors.ScenarioError` naming the field and the
-        valid range (``model_copy(update=...)`` validates nothing: pydantic's rule). Values
+        valid range (``model_copy(update=...)`` validates too, but replaces tables). Values
         may carry units, ``scenario.updated(initial_speed="160 km/h")``; a table may be given
         as a component (it replaces the table) or as a dict of the keys that change, at any
         depth (``solver={"tolerance": 1e-8}`` keeps the other solver settings,

@@ -34,7 +34,9 @@ def simulate(
     engine : {"fast", "scipy"}, optional
         Integration engine; default the scenario's ``solver.engine``.
     tolerance : float, optional
-        Relative tolerance [-]; default the scenario's ``solver.tolerance``.
+        Relative tolerance [-]; default the scenario's ``solver.tolerance``. Either given,
+        the result's ``scenario`` (and its provenance) has it in its ``solver``, so that it
+        reruns the same way.
 
     Returns
     -------
@@ -73,6 +75,11 @@ def simulate(
             value=tolerance,
             valid="a number above 1e-12 and at most 1e-2",
         )
+    if engine is not None or tolerance is not None:  # the result's scenario says what ran
+        solver = {"engine": name, "tolerance": scenario.solver.tolerance}
+        if tolerance is not None:
+            solver["tolerance"] = float(tolerance)
+        scenario = scenario.model_copy(update={"solver": scenario.solver.model_copy(update=solver)})
     problem = assemble(scenario, tolerance)
     start = _time.perf_counter()
     problem, raw = integrate(run, problem)

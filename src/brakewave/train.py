@@ -15,6 +15,22 @@ class Train(Component):
     """An ordered composition. ``couplings[j]`` joins ``vehicles[j]`` and ``vehicles[j + 1]``."""
 
     vehicles: tuple[Vehicle, ...] = Field(..., min_length=1, description="Front to rear.")
+
+    def composition(self) -> str:
+        """The vehicles front to rear, runs of one type counted: ``"loco-6axle-120t-disc +
+        9 × coach-26m-disc"``."""
+        runs: list[list] = []
+        for vehicle in self.vehicles:
+            if runs and runs[-1][0] == vehicle.name:
+                runs[-1][1] += 1
+            else:
+                runs.append([vehicle.name, 1])
+        return " + ".join(name if count == 1 else f"{count} × {name}" for name, count in runs)
+
+    def __repr__(self) -> str:
+        return f"Train({self.composition()})"
+
+    __str__ = __repr__
     couplings: tuple[Coupling, ...] = Field((), description="n − 1 couplings, front to rear.")
 
     @model_validator(mode="after")

@@ -68,10 +68,12 @@ def test_empty_wagons_brake_with_the_empty_pressure():
     empty = loaded.model_copy(update={"load": 0.0})
     scenario = bw.load_scenario("freight-loco-20x90t-G")
     train = scenario.train.model_copy(
-        update={"vehicles": (scenario.train.vehicles[0], loaded, empty)}
+        update={
+            "vehicles": (scenario.train.vehicles[0], loaded, empty),
+            "couplings": scenario.train.couplings[:2],
+        }
     )
-    couplings = scenario.train.couplings[:2]
-    s = scenario.model_copy(update={"train": train.model_copy(update={"couplings": couplings})})
+    s = scenario.model_copy(update={"train": train})
     result = bw.simulate(s)
     top = result.brake_cylinder_pressure.max(axis=0)
     assert_allclose(top[1:], [3.8e5, 2.2e5], rtol=1e-12)  # table values reached exactly

@@ -90,3 +90,34 @@ def test_updated_takes_the_train_as_a_file_writes_it():
         base.updated(
             train=[{"vehicle": "coach-26m-disc", "count": 2}], brake_command={"position": 5}
         )
+
+
+def test_model_copy_validates_its_update():
+    """pydantic's model_copy takes ``update`` unchecked: a negative speed ran and gave a
+    stopping distance of −23 m, a speed with its unit failed deep in the assembly."""
+    s = bw.load_scenario("coaches-10x30t")
+    with pytest.raises(ScenarioError, match=r"field 'initial_speed': value out of range"):
+        s.model_copy(update={"initial_speed": -5.0})
+    assert s.model_copy(update={"initial_speed": "160 km/h"}).initial_speed == 160 / 3.6
+    coach = s.train.vehicles[0]
+    assert coach.model_copy(update={"mass": "40 t"}).mass == 40e3
+    with pytest.raises(ScenarioError, match="needs 9 couplings"):
+        s.train.model_copy(update={"couplings": s.train.couplings[:3]})
+    assert s.model_copy() == s and s.model_copy(deep=True) == s
+
+
+def test_assigning_a_field_says_how_to_make_a_changed_copy():
+    s = bw.load_scenario("coaches-10x30t")
+    with pytest.raises(AttributeError, match=r"\.updated\(initial_speed=\.\.\.\)"):
+        s.initial_speed = 10.0
+
+
+def test_a_case_name_with_toml_points_to_the_case():
+    with pytest.raises(ScenarioError, match="a packaged case is named 'coaches-10x30t'"):
+        bw.load_scenario("coaches-10x30t.toml")
+
+
+def test_the_library_is_listed_from_the_package_namespace():
+    assert ("coaches-10x30t" in dict(bw.list_cases())) and bw.load_vehicle("coach-26m-disc")
+    assert "coach-26m-disc" in dict(bw.list_vehicles())
+    assert bw.load_coupling(dict(bw.list_couplings()).popitem()[0])

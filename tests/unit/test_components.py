@@ -55,7 +55,7 @@ def test_unknown_key_is_rejected():
 
 def test_components_are_frozen():
     v = Vehicle(mass=1e4)
-    with pytest.raises(Invalid):
+    with pytest.raises(AttributeError, match=r"immutable: make a changed copy with \.model_copy"):
         v.mass = 2e4
 
 

@@ -59,6 +59,10 @@ def test_coupling_forces_selection_and_given_axes() -> None:
     labels = [line.get_label() for line in ax.get_lines()]
     assert "coupling 3" in labels
     assert "coupling 1" not in labels
+    ax = Figure().add_subplot()  # one number alone (a TypeError before)
+    plotting.plot_coupling_forces(FakeResult(), ax=ax, couplings=2)
+    assert [line.get_label() for line in ax.get_lines()][:1] == ["coupling 2"]
+    assert "coupling 1" not in [line.get_label() for line in ax.get_lines()]
 
 
 def test_coupling_outside_train_rejected() -> None:

@@ -125,6 +125,14 @@ def test_provenance_records_the_requested_engine_and_tolerance(make_scenario):
     prov = r.summary()["provenance"]
     assert (prov["engine"], prov["tolerance"]) == ("scipy", 1e-5)
     assert r.engine == "scipy" and r.tolerance == 1e-5
+    # ... and so does the result's scenario, which then reruns the same way (it kept the
+    # scenario's own solver settings before)
+    assert (r.scenario.solver.engine, r.scenario.solver.tolerance) == ("scipy", 1e-5)
+    assert prov["scenario"]["solver"] | {"max_steps": 0} == r.scenario.solver.model_dump() | {
+        "max_steps": 0
+    }
+    rerun = bw.simulate(r.scenario)
+    assert rerun.engine == "scipy" and rerun.tolerance == 1e-5
 
 
 def test_single_vehicle_summary(single):
@@ -150,3 +158,64 @@ def test_to_dataframe_documents_every_column_with_its_unit(result):
     for table in ("vehicles", "couplings"):
         for column in result.to_dataframe(table).columns:
             assert re.search(rf"``{column}``\s+\[[^\]]+\]", doc), column
+
+
+def test_a_result_and_a_scenario_print_as_one_line(result):
+    """The dataclass repr printed every array (85 kB for the founding case) and pydantic's
+    the whole resolved scenario (37 kB): one line of key figures instead."""
+    text = repr(result)
+    assert "\n" not in text and len(text) < 400
+    m = result.metrics
+    assert f"stopped in {m.stopping_distance:.1f} m" in text
+    assert f"max compression {m.max_compression.max() / 1e3:.1f} kN" in text
+    scenario = bw.load_scenario("loco120-9x50t")
+    for shown in (repr(scenario), str(scenario)):
+        assert "\n" not in shown and len(shown) < 300
+        assert "'loco-6axle-120t-disc + 9 × coach-26m-disc'" in shown
+        assert "69.44 m/s (250 km/h)" in shown
+    assert str(scenario.train) == "Train(loco-6axle-120t-disc + 9 × coach-26m-disc)"
+
+
+def test_a_run_that_did_not_stop_prints_so(make_scenario):
+    r = bw.simulate(make_scenario(n=2, initial_speed=30.0, solver={"max_time": 5.0}))
+    assert "not stopped" in repr(r)
+
+
+def test_the_frames_carry_their_units(result, tmp_path):
+    """Units in ``attrs["units"]``, kept by Parquet (they were nowhere in the data)."""
+    import pandas as pd
+
+    for frame in (result.to_dataframe(), result.to_dataframe("couplings")):
+        assert set(frame.attrs["units"]) == set(frame.columns)
+    assert result.to_dataframe().attrs["units"]["speed"] == "m/s"
+    peaks = result.peaks_dataframe()
+    assert peaks.attrs["units"] == {
+        "coupling": "-",
+        "max_compression": "N",
+        "max_compression_time": "s",
+        "max_tension": "N",
+        "max_tension_time": "s",
+    }
+    result.save(tmp_path, figures=False)
+    assert pd.read_parquet(tmp_path / "couplings.parquet").attrs["units"]["coupling_force"] == "N"
+
+
+def test_save_without_figures_writes_the_tables_only(result, tmp_path):
+    written = {p.name for p in result.save(tmp_path, figures=False)}
+    assert written == {
+        "vehicles.csv",
+        "vehicles.parquet",
+        "couplings.csv",
+        "couplings.parquet",
+        "summary.json",
+        "peaks.csv",
+    }
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(written)
+
+
+def test_vehicle_stopping_distance_is_nan_for_a_vehicle_still_moving(make_scenario):
+    """It gave the distance at the time limit while the stopping time was NaN."""
+    r = bw.simulate(make_scenario(n=2, initial_speed=30.0, solver={"max_time": 5.0}))
+    assert not r.metrics.stopped
+    assert np.isnan(r.metrics.vehicle_stopping_distance).all()
+    assert np.isnan(r.metrics.vehicle_stopping_time).all()

@@ -145,9 +145,31 @@ _NONE = "none"
 
 class Component(BaseModel):
     """Base of all parameter objects: frozen, unknown keys forbidden, defaults validated;
-    ``"none"`` for an optional table is ``None``."""
+    ``"none"`` for an optional table is ``None``.
+
+    ``model_copy(update=...)``, which in pydantic takes its values unchecked, validates them
+    here like a file's table: a bad value raises :class:`~brakewave.errors.ScenarioError`
+    naming the field, the value and the valid range. Assigning to a field says how to make a
+    changed copy instead."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+
+    def model_copy(self, *, update: Any = None, deep: bool = False) -> Any:
+        """A copy with the fields in ``update`` changed, validated like a file's table (units
+        and ranges; pydantic's own ``model_copy`` checks nothing)."""
+        if not update:
+            return super().model_copy(deep=deep)
+        from brakewave.io._validation import Origin, validate
+
+        data = {name: getattr(self, name) for name in self.model_fields_set} | dict(update)
+        copy = validate(type(self), data, Origin(file=f"{type(self).__name__}.model_copy()"))
+        return super(Component, copy).model_copy(deep=True) if deep else copy
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        how = f"updated({name}=...)" if hasattr(self, "updated") else "model_copy(update=...)"
+        raise AttributeError(
+            f"{type(self).__name__} is immutable: make a changed copy with .{how} (field {name!r})"
+        )
 
     @model_validator(mode="before")
     @classmethod

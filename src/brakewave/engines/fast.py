@@ -387,7 +387,7 @@ def integrate(
     _put_sample(times, states, stucks, directions, 0, t, y, stuck, direction)
     n_out = 1
     next_out = t0 + output_step
-    h = min(output_step, 1e-3)
+    h = 1e-3  # the first trial step (not tied to output_step, so the steps are not either)
     previous_err = 1e-4
     nfev = accepted = rejected = nonfinite = 0
     status = 1

@@ -156,6 +156,7 @@ from brakewave.io.library import (
     CASE_PREFIX,
     case_file,
     coupling_library,
+    list_cases,
     parse_toml,
     vehicle_library,
 )
@@ -231,6 +232,12 @@ def _is_path(text: str) -> bool:
 def _read_file(path: Path) -> str:
     """The text of a scenario file."""
     if not path.exists():
+        if path.parent == Path() and path.stem in {name for name, _ in list_cases()}:
+            raise ScenarioError(
+                f"file not found; a packaged case is named {path.stem!r}: give the name "
+                "without .toml to load it",
+                file=str(path),
+            )
         raise ScenarioError("file not found", file=str(path))
     if not path.is_file():
         raise ScenarioError("not a file", file=str(path))

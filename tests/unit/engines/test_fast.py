@@ -71,3 +71,20 @@ def test_a_step_stops_short_of_the_next_edge_of_a_degraded_stretch() -> None:
     )
     founding = assemble(bw.load_scenario("coaches-10x30t"))  # no WSP: no edges
     assert fast._to_next_edge(founding.y0, k[:, : founding.y0.size], 10, founding.veh, 3.0) == 3.0
+
+
+def test_the_steps_do_not_depend_on_the_output_step() -> None:
+    """The first trial step was min(output_step, 1 ms), so a finer output changed every step
+    after it (0.26 % on a freight train's peak). Now the steps, and with them the stopping
+    distance, are the same at any output step; the peaks only rise where a sample falls
+    nearer a force maximum than the engine's search (measured: 6.5e-5 at most)."""
+    scenario = bw.load_scenario("freight-loco-20x90t-G")
+    coarse = fast.run(assemble(scenario))
+    fine = fast.run(assemble(scenario.updated(solver={"output_step": 0.0005})))
+    assert fine.accepted_steps == coarse.accepted_steps
+    assert fine.rejected_steps == coarse.rejected_steps
+    assert fine.stop_time.tolist() == coarse.stop_time.tolist()
+    a, b = bw.simulate(scenario), bw.simulate(scenario.updated(solver={"output_step": 0.0005}))
+    assert a.metrics.stopping_distance == b.metrics.stopping_distance
+    np.testing.assert_allclose(b.metrics.max_compression, a.metrics.max_compression, rtol=1e-4)
+    assert np.all(b.metrics.max_compression >= a.metrics.max_compression - 1e-6)
