@@ -121,3 +121,13 @@ def test_the_library_is_listed_from_the_package_namespace():
     assert ("coaches-10x30t" in dict(bw.list_cases())) and bw.load_vehicle("coach-26m-disc")
     assert "coach-26m-disc" in dict(bw.list_vehicles())
     assert bw.load_coupling(dict(bw.list_couplings()).popitem()[0])
+
+
+def test_a_pint_quantity_is_taken_with_its_unit():
+    import pint
+
+    ureg = pint.UnitRegistry()  # the user's own registry, not brakewave's
+    s = bw.load_scenario("coaches-10x30t")
+    assert s.updated(initial_speed=50 * ureg("km/h")).initial_speed == 50 / 3.6
+    with pytest.raises(ScenarioError, match="wrong dimension"):
+        s.updated(initial_speed=50 * ureg("kg"))

@@ -44,6 +44,8 @@ def _converter(unit: str):
     def convert(value: object) -> object:
         if isinstance(value, bool):  # TOML true/false: pydantic would take them as 1 and 0
             raise ValueError(f"expected a quantity in {si_unit_label(unit)}, not true or false")
+        if hasattr(value, "magnitude") and hasattr(value, "units"):  # a pint Quantity, of any
+            value = f"{value.magnitude} {value.units}"  # registry: read as its text
         is_number = isinstance(value, int | float)
         if isinstance(value, str) or is_number:
             try:
