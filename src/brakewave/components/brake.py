@@ -32,6 +32,7 @@ __all__ = [
     "BLOCK_MATERIALS",
     "BRAKE_POSITIONS",
     "MAX_CURVE_POINTS",
+    "POSITION_TIMES",
     "BlockBrake",
     "BrakeEquipment",
     "DiscBrake",
@@ -99,6 +100,12 @@ BRAKE_POSITIONS: dict[str, dict[str, float]] = {
     # R: the times of P (physics.md §1.3: R = P with a higher, speed-dependent force).
     "R": {"filling_time": 4.0, "first_phase_time": 0.5, "release_time": 18.0},
 }
+
+POSITION_TIMES = ("filling_time", "first_phase_time", "release_time")
+"""The distributor's times that follow its brake position unless given. A table (or a
+study's variant) that changes ``brake_position`` drops the ones inherited with the old
+position, so that extending a P vehicle with ``brake_position = "G"`` fills in G's 24 s, not
+the parent's 4 s (brakewave.io._types, brakewave.studies.paths)."""
 """Registry: brake position → its default filling-diagram times [s]."""
 
 

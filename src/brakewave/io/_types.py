@@ -3,9 +3,11 @@
 A type is a table of a component's keys, optionally with ``extends = "parent"``: the table is
 deep-merged over its parent (nested tables merge key by key; a nested table that sets a
 different ``law`` or ``kind`` than the parent's replaces it whole, since its keys belong to
-another model). Every leaf remembers where it was written (:class:`Layered`), so that an error
-points at the table that holds the offending value, whether a library entry, a
-``[vehicles.X]`` table or a ``[[train]]`` override.
+another model; one that sets a different ``brake_position`` drops the parent's times that
+follow the position, :data:`brakewave.components.brake.POSITION_TIMES`). Every leaf
+remembers where it was written (:class:`Layered`), so that an error points at the table that
+holds the offending value, whether a library entry, a ``[vehicles.X]`` table or a
+``[[train]]`` override.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any, Generic, TypeVar
 
 from pydantic import BaseModel
 
+from brakewave.components.brake import POSITION_TIMES
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import Origin, did_you_mean, validate
 
@@ -48,6 +51,9 @@ def merge(base: Layered, top: Layered) -> Layered:
 
 def _merge_dicts(base: Mapping[str, Any], top: Mapping[str, Any]) -> dict[str, Any]:
     merged = dict(base)
+    if "brake_position" in top and top["brake_position"] != base.get("brake_position", "P"):
+        for key in POSITION_TIMES:  # the old position's times: the new one's apply
+            merged.pop(key, None)
     for key, value in top.items():
         old = merged.get(key)
         if isinstance(old, dict) and isinstance(value, dict) and not _retagged(old, value):

@@ -29,6 +29,7 @@ from typing import Any, get_args
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
+from brakewave.components.brake import POSITION_TIMES
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import did_you_mean
 from brakewave.scenario import Scenario
@@ -187,10 +188,31 @@ def _show(location: Location) -> str:
 
 def set_values(data: Any, assignments: Sequence[tuple[Location, Any]]) -> Any:
     """A copy of ``data`` with each ``(location, value)`` set; untouched branches are shared,
-    not copied (``data`` itself is not modified)."""
+    not copied (``data`` itself is not modified). Setting another ``brake_position`` drops the
+    distributor's times of the old position that the variant does not set itself
+    (:data:`~brakewave.components.brake.POSITION_TIMES`), as ``extends`` does."""
+    assigned = {tuple(location) for location, _ in assignments}
     for location, value in assignments:
+        if location and location[-1] == "brake_position":
+            data = _change_position(data, tuple(location), value, assigned)
         data = _set(data, location, value)
     return data
+
+
+def _change_position(data: Any, location: Location, value: Any, assigned: set) -> Any:
+    """``data`` without the position's times beside ``location`` if ``value`` changes it."""
+    parent = location[:-1]
+    table = _get(data, parent)
+    if not isinstance(table, Mapping) or table.get("brake_position", "P") == value:
+        return data
+    kept = {k: v for k, v in table.items() if k not in POSITION_TIMES or (*parent, k) in assigned}
+    return _set(data, parent, kept)
+
+
+def _get(node: Any, location: Location) -> Any:
+    for head in location:
+        node = node[head]
+    return node
 
 
 def _set(node: Any, location: Location, value: Any) -> Any:

@@ -103,3 +103,34 @@ def test_unknown_library_names(loader, name: str) -> None:
         loader(name)
     with pytest.raises(ScenarioError, match="did you mean 'coach-26m-disc'"):
         load_vehicle("coach-26m-dsc")
+
+
+def test_extending_a_vehicle_with_another_brake_position_takes_that_position_s_times() -> None:
+    """A coach extended with ``brake_position = "G"`` kept its parent's 4 s filling (given
+    explicitly in the library) and ran as P; a file's own time still wins."""
+    from brakewave.io import parse_scenario
+
+    text = """
+initial_speed = "140 km/h"
+[vehicles.g]
+extends = "coach-24m-block"
+[vehicles.g.distributor]
+brake_position = "G"
+[vehicles.slow]
+extends = "g"
+[vehicles.slow.distributor]
+filling_time = "30 s"
+[vehicles.back]
+extends = "slow"
+[vehicles.back.distributor]
+brake_position = "P"
+[[train]]
+vehicle = "g"
+[[train]]
+vehicle = "slow"
+[[train]]
+vehicle = "back"
+"""
+    vehicles = parse_scenario(text, file="t.toml").train.vehicles
+    times = [(v.distributor.filling_time, v.distributor.release_time) for v in vehicles]
+    assert times == [(24.0, 55.0), (30.0, 55.0), (4.0, 18.0)]

@@ -100,3 +100,31 @@ per_item = true
     assert info.value.file == "s.toml" and info.value.field == "random[1]"
     assert "variant 0 (sample 0)" in str(info.value)
     assert "train.vehicles[3].mass" in str(info.value) and "'low' and 'high'" in str(info.value)
+
+
+def test_a_swept_brake_position_brings_its_own_times() -> None:
+    """Sweeping P/G/R over block coaches gave G the same 4 s filling as P: the library coach
+    set P's filling time explicitly, and a variant kept it. A changed position now drops the
+    old position's times, unless the variant sets them too."""
+    text = """
+base = "coaches-10x40t-block"
+[[grid]]
+field = "train.vehicles[*].distributor.brake_position"
+values = ["P", "G", "R"]
+"""
+    study = parse_study(text, file="s.toml", directory=Path("."))
+    times = [
+        {
+            (v.distributor.filling_time, v.distributor.release_time)
+            for v in variant(study, k)[1].train.vehicles
+        }
+        for k in range(3)
+    ]
+    assert times == [{(4.0, 18.0)}, {(24.0, 55.0)}, {(4.0, 18.0)}]
+    both = parse_study(
+        text
+        + '[[grid]]\nfield = "train.vehicles[*].distributor.filling_time"\nvalues = ["10 s"]\n',
+        file="s.toml",
+        directory=Path("."),
+    )
+    assert {v.distributor.filling_time for v in variant(both, 1)[1].train.vehicles} == {10.0}
