@@ -73,3 +73,47 @@ def test_other_study_in_directory_is_refused(tmp_path) -> None:
     result = CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--workers", "1"])
     assert result.exit_code == 2 and "another study" in result.output
     assert Path(out / "results.parquet").exists()
+
+
+DRAW = """
+base = "coaches-10x30t"
+seed = 1
+samples = 2
+[[random]]
+field = "train.vehicles[*].mass"
+distribution = "normal"
+mean = "30 t"
+std = "20 t"
+per_item = true
+"""
+
+
+def test_an_invalid_draw_leaves_nothing_and_the_corrected_study_runs(tmp_path) -> None:
+    """The draw's error was right, but study.json and chunks/ stayed behind, and the
+    corrected study was then refused as "another study" in that directory."""
+    path, out = tmp_path / "draw.toml", tmp_path / "out"
+    path.write_text(DRAW)
+    args = ["study", str(path), "-o", str(out), "--workers", "1"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 2 and "drew an invalid train.vehicles" in result.output
+    assert not out.exists()
+    path.write_text(DRAW + 'low = "20 t"\nhigh = "40 t"\n')
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert len(pd.read_parquet(out / "results.parquet")) == 2
+
+
+def test_failed_and_moving_variants_are_counted_and_named(tmp_path) -> None:
+    path = tmp_path / "fail.toml"
+    path.write_text(
+        'base = "coaches-10x30t"\nlimits = { stopping_distance = "1000 m" }\n'
+        '[[grid]]\nfield = "solver.max_steps"\nvalues = [100, 5000000]\n'
+        '[[grid]]\nfield = "solver.max_time"\nvalues = ["20 s", "600 s"]\n'
+    )
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "P(stopping_distance > 1000 m) = 1.0000 (of 2 variants, 1 not stopped)" in text
+    assert "note: 1 had not stopped at solver.max_time and 2 failed (2 step limit reached)" in text
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert summary["exceedance"]["stopping_distance"]["not_stopped"] == 1

@@ -135,8 +135,36 @@ def _report(loaded, run, paths, directory: Path) -> None:
         shown = "n/a" if probability is None else f"{probability:.4f}"
         unit = content["units"].get(metric)
         limit = f"{item['limit']:g}" + (f" {unit}" if unit and unit != "-" else "")
-        stdout.print(f"P({metric} > {limit}) = {shown}", markup=False)
+        moving = item.get("not_stopped", 0)
+        among = f" (of {item['count']:,} variants, {moving:,} not stopped)" if moving else ""
+        stdout.print(f"P({metric} > {limit}) = {shown}{among}", markup=False)
+    _note_statuses(content["status"])
     _print_written(paths, directory)
+
+
+def _note_statuses(statuses: dict[str, int]) -> None:
+    """Say how many variants failed or had not stopped: their metrics are NaN, left out of
+    the statistics (the status column of the results says which)."""
+    from brakewave.cli import stderr
+
+    failed = {k: v for k, v in statuses.items() if k not in ("train stopped", "time limit reached")}
+    moving = statuses.get("time limit reached", 0)
+    parts = []
+    if moving:
+        parts.append(f"{moving:,} had not stopped at solver.max_time")
+    if failed:
+        parts.append(
+            f"{sum(failed.values()):,} failed ("
+            + ", ".join(f"{count:,} {status}" for status, count in failed.items())
+            + ")"
+        )
+    if parts:
+        stderr.print(
+            f"note: {' and '.join(parts)}; their stopping distance and time (and, for a failed "
+            "one, every metric) are missing from the statistics; the status column of "
+            "results.csv names them",
+            markup=False,
+        )
 
 
 def _statistic(value: float) -> str:

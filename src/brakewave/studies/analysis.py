@@ -92,13 +92,30 @@ def _counts(values: np.ndarray) -> dict[str, Any]:
     }
 
 
+_NOT_STOPPED = "time limit reached"
+"""The status of a variant still moving at ``max_time`` (brakewave.engines.common.STATUS)."""
+_UNBOUNDED = ("stopping_distance", "stopping_time")
+"""Metrics a variant that has not stopped exceeds whatever its limit."""
+
+
 def exceedance(table: pd.DataFrame, limits: Mapping[str, float]) -> dict[str, dict[str, Any]]:
-    """P(metric > limit) over the variants with a finite metric, for each limit [SI]."""
+    """P(metric > limit) for each limit [SI], over the variants with a finite metric and, for
+    the stopping distance and time, those that had not stopped at ``max_time`` (still moving,
+    they exceed any limit: ``not_stopped`` of them). Failed variants are left out."""
     result = {}
     for metric, limit in limits.items():
         values = _finite(table[metric]) if metric in table else np.array([])
-        probability = float(np.mean(values > limit)) if values.size else None
-        result[metric] = {"limit": limit, "probability": probability, "count": int(values.size)}
+        moving = 0
+        if metric in _UNBOUNDED and "status" in table:
+            moving = int((table["status"] == _NOT_STOPPED).sum())
+        count = int(values.size) + moving
+        above = int(np.sum(values > limit)) + moving
+        result[metric] = {
+            "limit": limit,
+            "probability": above / count if count else None,
+            "count": count,
+            "not_stopped": moving,
+        }
     return result
 
 

@@ -15,6 +15,7 @@ missing ones are computed.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import logging
@@ -207,6 +208,8 @@ def run_study(
         If ``directory`` holds another study's results.
     """
     directory = Path(directory)
+    existed = directory.exists()
+    new = not (directory / "study.json").exists()
     prepare_directory(study, directory)
     todo = missing_chunks(study, directory)
     total = count(study)
@@ -214,14 +217,35 @@ def run_study(
     if progress is not None:
         progress(done, total)
     sizes = dict(todo)
-    with _source(study, todo, workers, scheduler) as finished:
-        for first, table in finished:
-            _write_chunk(directory, study, first, table)
-            done += sizes[first] - first
-            if progress is not None:
-                progress(done, total)
+    try:
+        with _source(study, todo, workers, scheduler) as finished:
+            for first, table in finished:
+                _write_chunk(directory, study, first, table)
+                done += sizes[first] - first
+                if progress is not None:
+                    progress(done, total)
+    except BaseException:
+        if new:  # nothing of this study kept: the corrected study may use the directory
+            _remove_empty_start(directory, existed)
+        raise
     table = assemble_table(directory)
     return StudyRun(table, directory, len(todo), len(chunk_ranges(study)) - len(todo))
+
+
+def _remove_empty_start(directory: Path, existed: bool) -> None:
+    """Undo :func:`prepare_directory` of a study that failed before any chunk was finished
+    (a drawn value out of range in the first chunk): its manifest, the empty chunk folder,
+    and the directory if this run created it."""
+    chunks = directory / _CHUNK_DIR
+    if any(chunks.glob("chunk-*.parquet")):
+        return  # finished work: kept for a resume
+    (directory / "study.json").unlink(missing_ok=True)
+    for stray in chunks.glob(".chunk-*.tmp"):
+        stray.unlink(missing_ok=True)
+    with contextlib.suppress(OSError):
+        chunks.rmdir()
+        if not existed:
+            directory.rmdir()
 
 
 @contextmanager

@@ -110,3 +110,34 @@ def test_tornado_colours_match_the_report(table) -> None:
     # the HTML report draws positive correlations blue (tab:blue), negative red (tab:red)
     heights = {round(p.get_width(), 2): to_hex(p.get_facecolor()) for p in figure.axes[0].patches}
     assert heights == {0.5: "#1f77b4", -0.8: "#d62728"} and len(bars) == 2
+
+
+def test_a_variant_still_moving_exceeds_any_stopping_distance_limit() -> None:
+    """P(stopping_distance > 1000 m) was 1.0 "of 1": the variant that had not stopped at
+    max_time (NaN distance) was dropped, so was the failed one. Now the moving one counts as
+    exceeding; the failed one still counts nowhere."""
+    import pandas as pd
+
+    from brakewave.studies.analysis import exceedance
+
+    table = pd.DataFrame(
+        {
+            "status": [
+                "train stopped",
+                "train stopped",
+                "time limit reached",
+                "step limit reached",
+            ],
+            "stopping_distance": [900.0, 1200.0, float("nan"), float("nan")],
+            "max_compression": [1e5, 2e5, 3e5, float("nan")],
+        }
+    )
+    out = exceedance(table, {"stopping_distance": 1000.0, "max_compression": 2.5e5})
+    assert out["stopping_distance"] == {
+        "limit": 1000.0,
+        "probability": 2 / 3,
+        "count": 3,
+        "not_stopped": 1,
+    }
+    assert out["max_compression"]["probability"] == 1 / 3  # a peak is known while moving
+    assert out["max_compression"]["not_stopped"] == 0
