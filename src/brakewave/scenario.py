@@ -168,6 +168,18 @@ class SolverSettings(Component):
         5_000_000, ge=100, strict=True, description="Maximum number of steps [-]."
     )
 
+    @model_validator(mode="after")
+    def _samples(self) -> SolverSettings:
+        if self.output_step > self.max_time:  # a run of one sample at 0 and one at the end
+            raise FieldError(
+                f"output_step ({self.output_step:g} s) is longer than max_time "
+                f"({self.max_time:g} s)",
+                key="output_step",
+                valid=f"> 0 s and ≤ {self.max_time:g} s (max_time)",
+                alternatives=(("max_time", f"≥ {self.output_step:g} s (output_step)"),),
+            )
+        return self
+
 
 class Scenario(Component):
     """Everything one simulation needs."""

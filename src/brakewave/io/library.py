@@ -49,9 +49,10 @@ _REQUIRED_KEYS = ("description", "source")
 
 
 def parse_toml(text: str, file: str) -> dict[str, Any]:
-    """Parse TOML ``text`` read from ``file``; a syntax error becomes a ScenarioError."""
+    """Parse TOML ``text`` read from ``file``; a syntax error becomes a ScenarioError. A
+    byte-order mark, which some Windows editors write, is skipped."""
     try:
-        return tomllib.loads(text)
+        return tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"invalid TOML: {exc}", file=file) from None
 

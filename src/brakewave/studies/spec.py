@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -175,6 +175,8 @@ def parse_study(text: str, *, file: str, directory: Path, default_name: str = "s
     )
     references = list(compositions)
     random = _random_parameters(document, references, file)
+    grid = _grid(document, references, file)
+    _varied_once(grid, random, file)
     return Study(
         name=_string(document, "name", file, default_name),
         description=_string(document, "description", file, ""),
@@ -186,7 +188,7 @@ def parse_study(text: str, *, file: str, directory: Path, default_name: str = "s
         output_step=output_step,
         compositions=compositions,
         has_compositions="composition" in document,
-        grid=_grid(document, references, file),
+        grid=grid,
         random=random,
         limits=_limits(document, file),
     )
@@ -387,6 +389,24 @@ def _grid(document, references: list[Composition], file: str) -> tuple[GridAxis,
             )
         )
     return tuple(axes)
+
+
+def _varied_once(grid: Sequence[GridAxis], random: Sequence[RandomParameter], file: str) -> None:
+    """A field in two tables would take the later table's values only (a grid's axis would
+    vanish, or every grid point repeat the draws): an error naming both."""
+    seen: dict[str, str] = {}
+    tables = [(f"grid[{k}]", a.path.text) for k, a in enumerate(grid, start=1)]
+    tables += [(f"random[{k}]", r.path.text) for k, r in enumerate(random, start=1)]
+    for table, text in tables:
+        if text in seen:
+            raise _error(
+                f"the field is varied already by {seen[text]}; the later table would override it",
+                file,
+                f"{table}.field",
+                text,
+                "each field in one [[grid]] or [[random]] table",
+            )
+        seen[text] = table
 
 
 def _random_parameters(document, references: list[Composition], file: str):

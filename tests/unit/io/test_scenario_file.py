@@ -465,3 +465,20 @@ def test_the_source_text_is_kept_and_updated_takes_it_as_a_file_does():
     assert case.updated(source="my citation").source == "my citation"
     with pytest.raises(ScenarioError, match="did you mean 'source'"):
         case.updated(sauce="my citation")
+
+
+def test_a_byte_order_mark_is_skipped(tmp_path: Path) -> None:
+    """Some Windows editors start a UTF-8 file with one: "Invalid statement (line 1)"."""
+    path = tmp_path / "bom.toml"
+    path.write_bytes("\ufeff".encode() + MINIMAL.encode())
+    assert (
+        load_scenario(path).train.n_vehicles == parse_scenario(MINIMAL, file="m").train.n_vehicles
+    )
+
+
+def test_an_output_step_longer_than_the_run_is_refused() -> None:
+    text = MINIMAL + '\n[solver]\nmax_time = "5 s"\noutput_step = "8 s"\n'
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="s.toml")
+    assert info.value.field == "solver.output_step"
+    assert "valid: > 0 s and ≤ 5 s (max_time)" in str(info.value)

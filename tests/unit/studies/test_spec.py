@@ -138,3 +138,22 @@ def test_a_path_missing_from_the_scenario_names_the_field_key(change, text) -> N
     with pytest.raises(ScenarioError) as info:
         _parse(study)
     assert info.value.field == "grid[1].field"
+
+
+@pytest.mark.parametrize(
+    "second",
+    [
+        '[[grid]]\nfield = "initial_speed"\nvalues = ["150 km/h", "160 km/h"]\n',
+        '[[random]]\nfield = "initial_speed"\ndistribution = "uniform"\nlow = "100 km/h"\n'
+        'high = "160 km/h"\n',
+    ],
+)
+def test_a_field_varied_twice_is_an_error_naming_both_tables(second) -> None:
+    """The later table silently won: a grid axis vanished, or each grid point repeated the
+    same draws."""
+    text = 'base = "coaches-10x30t"\nseed = 1\n[[grid]]\nfield = "initial_speed"\n'
+    text += 'values = ["100 km/h"]\n' + second
+    with pytest.raises(ScenarioError) as info:
+        parse_study(text, file="s.toml", directory=Path("."))
+    assert info.value.field in ("grid[2].field", "random[1].field")
+    assert "varied already by grid[1]" in str(info.value)
