@@ -159,9 +159,12 @@ ToleranceOption = Annotated[
 
 
 def _positive(value: float | None) -> float | None:
-    """Option callback: reject a tolerance that is not > 0."""
-    if value is not None and not value > 0.0:
-        raise typer.BadParameter(f"{value:g} is not > 0")
+    """Option callback: reject a tolerance outside the range ``solver.tolerance`` takes."""
+    if value is not None and not 1e-12 < value <= 1e-2:
+        raise typer.BadParameter(
+            f"{value:g} is out of range; valid: above 1e-12 and at most 1e-2 (as "
+            "solver.tolerance; the default is the scenario's, 1e-6 unless it sets one)"
+        )
     return value
 
 

@@ -128,9 +128,17 @@ def test_cases_lists_the_packaged_cases(runner) -> None:
         ["run", "no-such-file.toml"],
         ["run", "--engine", "warp"],
         ["run", "--tolerance", "-1"],
+        ["run", "--tolerance", "2"],
         ["compare", "coaches-10x30t"],
     ],
-    ids=["bad-scenario", "missing-file", "bad-engine", "bad-tolerance", "compare-one"],
+    ids=[
+        "bad-scenario",
+        "missing-file",
+        "bad-engine",
+        "bad-tolerance",
+        "tolerance-too-loose",
+        "compare-one",
+    ],
 )
 def test_user_mistake_one_line_exit_2_nothing_created(runner, tmp_path, arguments) -> None:
     bad = _bad_scenario(tmp_path)
@@ -146,6 +154,10 @@ def test_user_mistake_one_line_exit_2_nothing_created(runner, tmp_path, argument
     if arguments[1] == str(bad):
         assert "bad.toml" in lines[0]
         assert "mass" in lines[0]
+    if (
+        arguments[1] == "--tolerance"
+    ):  # the range, as solver.tolerance's ("2 ... field 'tolerance'")
+        assert "'--tolerance'" in lines[0] and "valid: above 1e-12 and at most 1e-2" in lines[0]
 
 
 def test_integration_error_exit_1(runner, tmp_path, monkeypatch) -> None:

@@ -89,3 +89,18 @@ def test_study_report_from_the_command_and_from_the_directory(tmp_path) -> None:
     rebuilt = tmp_path / "again.html"
     assert CliRunner().invoke(app, ["report", str(out), "-o", str(rebuilt)]).exit_code == 0
     assert rebuilt.read_text(encoding="utf-8") == fresh
+
+
+@pytest.mark.parametrize("damaged", ["vehicles.parquet", "peaks.csv"])
+def test_a_damaged_table_is_a_user_error(run_dir, tmp_path, damaged) -> None:
+    """A garbled Parquet file gave pyarrow's traceback."""
+    import shutil
+
+    copy = tmp_path / "copy"
+    shutil.copytree(run_dir, copy)
+    (copy / "report.html").unlink(missing_ok=True)  # (another test may have written one)
+    (copy / damaged).write_text("garbage" if damaged.endswith("parquet") else "a,b\n1,2\n")
+    result = CliRunner().invoke(app, ["report", str(copy)])
+    assert result.exit_code == 2, result.output
+    assert "unreadable results table" in result.output and "Traceback" not in result.output
+    assert not (copy / "report.html").exists()

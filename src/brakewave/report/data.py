@@ -139,13 +139,8 @@ def run_data_from_directory(directory: str | Path) -> RunData:
     Raises
     ------
     ReportInputError
-        If a required file is missing or the files do not fit together.
+        If a required file is missing or damaged, or the files do not fit together.
     """
-    import pandas as pd
-
-    from brakewave.assembly import assemble
-    from brakewave.metrics import brake_effective_times
-
     directory = Path(directory)
     missing = [name for name in REQUIRED_FILES if not (directory / name).is_file()]
     if missing:
@@ -158,6 +153,23 @@ def run_data_from_directory(directory: str | Path) -> RunData:
         raise ReportInputError(f"{directory / 'summary.json'}: invalid JSON ({error})") from None
     scenario = _read_scenario(summary, directory / "summary.json")
     n = scenario.train.n_vehicles
+    try:
+        return _run_data(directory, scenario, summary, n)
+    except ReportInputError:
+        raise
+    except (OSError, ValueError, KeyError) as error:  # a damaged or foreign table
+        raise ReportInputError(
+            f"{directory}: unreadable results table ({type(error).__name__}: {error})"
+        ) from None
+
+
+def _run_data(directory: Path, scenario: Any, summary: dict, n: int) -> RunData:
+    """:class:`RunData` from the tables of a run directory."""
+    import pandas as pd
+
+    from brakewave.assembly import assemble
+    from brakewave.metrics import brake_effective_times
+
     vehicles = pd.read_parquet(directory / "vehicles.parquet")
     couplings = pd.read_parquet(directory / "couplings.parquet")
     peaks = pd.read_csv(directory / "peaks.csv")
