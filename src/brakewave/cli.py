@@ -198,7 +198,8 @@ def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> 
 
 
 def _failure_message(scenario: Any, error: Exception) -> str:
-    """The integration failure, with the setting to change when it hit the step limit."""
+    """The integration failure, after the scenario's file (or name: ``compare`` runs several),
+    with the setting to change when it hit the step limit."""
     from brakewave.engines.common import STATUS
 
     text = str(error)
@@ -207,7 +208,7 @@ def _failure_message(scenario: Any, error: Exception) -> str:
             f" (solver.max_steps = {scenario.solver.max_steps:,}: raise max_steps in the "
             "[solver] table of the scenario file)"
         )
-    return text
+    return f"{scenario.source_file or scenario.name}: {text}"
 
 
 def _note_not_stopped(result: Any) -> None:

@@ -270,7 +270,7 @@ def test_the_step_limit_names_the_setting_to_raise(runner, tmp_path) -> None:
     outcome = runner.invoke(app, ["run", str(few), "-o", "out"])
     assert outcome.exit_code == 1, outcome.output
     lines = outcome.stderr.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: step limit reached at t = ")
+    assert len(lines) == 1 and lines[0].startswith(f"error: {few}: step limit reached at t = ")
     assert "(solver.max_steps = 100: raise max_steps in the [solver] table" in lines[0]
     assert not (tmp_path / "out").exists()
 

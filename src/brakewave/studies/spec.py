@@ -13,7 +13,7 @@ import hashlib
 import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -24,7 +24,7 @@ from brakewave.io.scenario_file import scenario_from_document
 from brakewave.scenario import Scenario
 from brakewave.studies.evaluate import METRICS
 from brakewave.studies.paths import FieldPath, locations, parse_path, set_values
-from brakewave.studies.variants import DISTRIBUTIONS
+from brakewave.studies.variants import DISTRIBUTIONS, count
 from brakewave.units import UnitParseError, to_si
 
 __all__ = [
@@ -38,8 +38,11 @@ __all__ = [
     "parse_study",
 ]
 
-#: Variants per task when the file sets no ``chunk_size`` [-].
+#: Variants per task when the file sets no ``chunk_size`` [-], or fewer in a small study:
+#: at most a sixteenth of its variants, so that up to 16 workers share even 9 variants
+#: (one chunk of 50 ran on one worker).
 DEFAULT_CHUNK_SIZE = 50
+_MIN_CHUNKS = 16
 #: Output sampling interval of every variant when the file sets no ``output_step`` [s]; the
 #: resolution of the maximum deceleration and jerk (peak forces come from every step).
 DEFAULT_OUTPUT_STEP = 0.1
@@ -177,7 +180,7 @@ def parse_study(text: str, *, file: str, directory: Path, default_name: str = "s
     random = _random_parameters(document, references, file)
     grid = _grid(document, references, file)
     _varied_once(grid, random, file)
-    return Study(
+    study = Study(
         name=_string(document, "name", file, default_name),
         description=_string(document, "description", file, ""),
         file=file,
@@ -192,6 +195,10 @@ def parse_study(text: str, *, file: str, directory: Path, default_name: str = "s
         random=random,
         limits=_limits(document, file),
     )
+    if "chunk_size" not in document:  # (a function of the file alone: resume finds it)
+        small = max(1, -(-count(study) // _MIN_CHUNKS))
+        study = replace(study, chunk_size=min(DEFAULT_CHUNK_SIZE, small))
+    return study
 
 
 def _error(message: str, file: str, field: str, value: object = None, valid: str | None = None):

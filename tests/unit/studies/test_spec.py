@@ -157,3 +157,17 @@ def test_a_field_varied_twice_is_an_error_naming_both_tables(second) -> None:
         parse_study(text, file="s.toml", directory=Path("."))
     assert info.value.field in ("grid[2].field", "random[1].field")
     assert "varied already by grid[1]" in str(info.value)
+
+
+def test_a_small_study_is_cut_into_chunks_the_workers_can_share() -> None:
+    """Nine variants made one chunk of the default 50, run by one worker of two."""
+    text = 'base = "coaches-10x30t"\n[[grid]]\nfield = "initial_speed"\n'
+    text += "values = [" + ", ".join(f'"{v} km/h"' for v in range(100, 190, 10)) + "]\n"
+    assert parse_study(text, file="s.toml", directory=Path(".")).chunk_size == 1
+    many = 'base = "coaches-10x30t"\nseed = 1\nsamples = 2000\n[[random]]\n'
+    many += (
+        'field = "initial_speed"\ndistribution = "uniform"\nlow = "100 km/h"\nhigh = "200 km/h"\n'
+    )
+    assert parse_study(many, file="s.toml", directory=Path(".")).chunk_size == 50
+    given = text.replace("[[grid]]", "chunk_size = 7\n[[grid]]", 1)
+    assert parse_study(given, file="s.toml", directory=Path(".")).chunk_size == 7
