@@ -208,7 +208,9 @@ def _failure_message(scenario: Any, error: Exception) -> str:
             f" (solver.max_steps = {scenario.solver.max_steps:,}: raise max_steps in the "
             "[solver] table of the scenario file)"
         )
-    return f"{scenario.source_file or scenario.name}: {text}"
+    source = scenario.source_file or ""
+    packaged = not source or source.startswith("<")  # a packaged case: its name
+    return f"{scenario.name if packaged else source}: {text}"
 
 
 def _note_not_stopped(result: Any) -> None:

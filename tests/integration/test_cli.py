@@ -167,7 +167,9 @@ def test_integration_error_exit_1(runner, tmp_path, monkeypatch) -> None:
     monkeypatch.setattr(brakewave, "simulate", failing)
     outcome = runner.invoke(app, ["run"])
     assert outcome.exit_code == 1, outcome.output
-    assert outcome.stderr.strip() == ("error: step size collapsed at t = 1.25 s at coupling 3")
+    assert outcome.stderr.strip() == (
+        "error: coaches-10x30t: step size collapsed at t = 1.25 s at coupling 3"
+    )
     assert list(tmp_path.iterdir()) == []
 
 
