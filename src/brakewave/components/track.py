@@ -58,3 +58,15 @@ class Track(Component):
     adhesion: Adhesion | None = Field(
         None, description="Wheel–rail adhesion; limits the brakes of vehicles with WSP."
     )
+
+    @model_validator(mode="after")
+    def _one_gradient(self) -> Track:
+        if self.profile is not None and self.gradient != 0.0:  # the profile would drop it
+            raise FieldError(
+                f"a constant gradient ({self.gradient:g}) beside a [track.profile], which "
+                "replaces it; give the gradient as the profile's first section instead",
+                key="gradient",
+                valid="0 (or left out) with a profile",
+                alternatives=(("profile", "left out, to use the constant gradient"),),
+            )
+        return self

@@ -482,3 +482,16 @@ def test_an_output_step_longer_than_the_run_is_refused() -> None:
         parse_scenario(text, file="s.toml")
     assert info.value.field == "solver.output_step"
     assert "valid: > 0 s and ≤ 5 s (max_time)" in str(info.value)
+
+
+def test_a_constant_gradient_beside_a_profile_is_refused() -> None:
+    """The profile replaced it without a word."""
+    text = MINIMAL + (
+        '\n[track]\ngradient = "10 permille"\n[track.profile]\n'
+        'position = ["0 m", "500 m"]\ngradient = ["0", "5 permille"]\n'
+    )
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="s.toml")
+    assert info.value.field == "track.gradient" and "replaces it" in str(info.value)
+    fine = text.replace('gradient = "10 permille"\n', "")
+    assert parse_scenario(fine, file="s.toml").track.profile is not None
