@@ -122,3 +122,20 @@ def test_block_brakes_time_step_method_agrees_with_the_simulation() -> None:
     assert abs(steps.stopping_distance / dynamic - 1.0) < 5e-3
     comparison = compare(scenario)
     assert abs(comparison.relative_difference) < 2e-2
+
+
+def test_a_later_command_starts_the_standard_from_the_speed_then() -> None:
+    """Commanded at 10 s after coasting with resistance, the train brakes from 242.3 km/h:
+    the standard took the 250 km/h of the start, and 93 m showed up as "coupling dynamics"."""
+    import numpy as np
+
+    scenario = bw.load_scenario("coaches-10x30t").updated(
+        running_resistance=True, brake_command={"time": "10 s"}
+    )
+    comparison = compare(scenario)
+    result = bw.simulate(scenario)
+    v10 = float(np.interp(10.0, result.time, result.speed[:, 0]))
+    assert comparison.standard.initial_speed == pytest.approx(v10, rel=1e-12)
+    assert v10 < scenario.initial_speed - 2.0
+    residual = comparison.causes[-1]
+    assert residual.name == "coupling dynamics and numerics" and abs(residual.delta) < 5.0

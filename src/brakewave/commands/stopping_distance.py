@@ -129,6 +129,14 @@ def _notes(comparison: Any, scenario: Any) -> list[str]:
     """What the reader of the comparison should know: how λ was found, and the equipment the
     standard calculation leaves out (printed after the table; ``notes`` in the JSON)."""
     notes = [comparison.braked_weight.reason] if comparison.braked_weight.reason else []
+    v0 = comparison.standard.initial_speed
+    if abs(v0 - scenario.initial_speed) > 1e-9 * scenario.initial_speed:
+        notes.insert(
+            0,
+            f"v0 = {v0 * 3.6:.1f} km/h, the speed at the brake command "
+            f"({scenario.brake_command.start_time:g} s), not initial_speed "
+            f"({scenario.initial_speed * 3.6:g} km/h): the train coasted until then",
+        )
     left_out = _left_out(scenario)
     if left_out:
         notes.append(

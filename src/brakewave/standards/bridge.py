@@ -78,6 +78,7 @@ __all__ = [
     "Cause",
     "StandardInputs",
     "StoppingComparison",
+    "command_speed",
     "compare",
     "standard_calculation",
     "standard_inputs",
@@ -468,7 +469,7 @@ def _causes(
     scenario: Scenario, inputs: StandardInputs, standard: MeanValueResult, dynamic: float
 ) -> tuple[Cause, ...]:
     """Break ``dynamic − standard`` into causes; the deltas add up to the difference."""
-    waved = standard_inputs(scenario, simultaneous=False)
+    waved = standard_inputs(scenario, simultaneous=False, initial_speed=inputs.initial_speed)
     s_wave = standard_calculation(waved).stopping_distance
     v0, grad = inputs.initial_speed, waved.gradient
     ts_units = waved.time_step_units
@@ -520,6 +521,17 @@ def _causes(
     )
 
 
+def command_speed(scenario: Scenario, result) -> float:
+    """v0 of the standard [m/s]: the front vehicle's speed when the brake command is given,
+    the scenario's ``initial_speed`` unless the command comes later (the train has coasted
+    meanwhile, slowed by its resistance or a gradient); the simulation's distance is counted
+    from the command too."""
+    start = scenario.brake_command.start_time
+    if start <= float(result.time[0]):
+        return scenario.initial_speed
+    return float(np.interp(start, result.time, result.speed[:, 0]))
+
+
 def compare(
     scenario: Scenario,
     engine: str | None = None,
@@ -530,11 +542,11 @@ def compare(
     ``engine`` and ``tolerance``, or the given ``result``), with the difference's causes."""
     from brakewave.simulation import simulate
 
-    inputs = standard_inputs(scenario)
-    standard = standard_calculation(inputs)
-    braked = train_braked_weight(scenario, standard)
     if result is None:
         result = simulate(scenario, engine=engine, tolerance=tolerance)
+    inputs = standard_inputs(scenario, initial_speed=command_speed(scenario, result))
+    standard = standard_calculation(inputs)
+    braked = train_braked_weight(scenario, standard)
     dynamic = float(result.metrics.stopping_distance)
     return StoppingComparison(
         scenario=scenario.name,
