@@ -36,11 +36,18 @@ from brakewave.physics.commands import (
 from brakewave.physics.resistance import (
     GRAVITY,
     resistance_coefficients,
+    running_resistance,
     train_resistance_laws,
 )
 from brakewave.scenario import Scenario
 
-__all__ = ["Problem", "assemble", "decide_track_brakes", "wave_arrival_times"]
+__all__ = [
+    "Problem",
+    "assemble",
+    "coasting_deflections",
+    "decide_track_brakes",
+    "wave_arrival_times",
+]
 
 FloatArray = np.ndarray
 
@@ -379,6 +386,63 @@ def _filling_tables(tables: list[tuple[FloatArray, FloatArray]]):
     return fill_t, fill_f, fill_n
 
 
+def coasting_deflections(
+    veh: FloatArray, cpl: FloatArray, profile_x: FloatArray, profile_g: FloatArray, v0: float
+) -> FloatArray:
+    """Deflections [m] of the couplings of a train coasting at ``v0`` [m/s] before its brake
+    command, in quasi-static equilibrium: every vehicle decelerates alike, at
+    a = −Σ(R_i + G_i) / Σ(m_i + ξ_i·m_tare,i) under its running resistance R_i(v0) and gravity
+    G_i, so coupling j carries P_j = Σ_(i≤j) ((m_i + ξ_i·m_tare,i)·a + R_i + G_i) (seed eq. 1
+    with equal accelerations), on the middle of its hysteresis band (z = 0,
+    P = (1 − β_0/2)·F_L). Without resistance on level track every P_j is zero and so are the
+    deflections; otherwise a train started undeflected rang with forces up to twice these
+    (8.5 kN in the couplings of 10 coaches at 250 km/h) before any brake acted."""
+    n = veh.shape[0]
+    speed = abs(v0)
+    resistance = np.array(
+        [
+            running_resistance(
+                speed, row[pm.V_RES_A], row[pm.V_RES_B], row[pm.V_RES_C], row[pm.V_RES_DV]
+            )
+            for row in veh
+        ]
+    )
+    places = -veh[:, pm.V_OFFSET]  # each centre's place on the track at the start
+    sections = np.searchsorted(profile_x, places, side="right") - 1
+    grade = profile_g[np.clip(sections, 0, profile_g.size - 1)]
+    retarding = np.sign(v0) * resistance + veh[:, pm.V_MASS] * GRAVITY * grade
+    inertia = veh[:, pm.V_INERTIA]
+    deceleration = retarding.sum() / inertia.sum()
+    forces = np.cumsum(retarding - inertia * deceleration)[: n - 1]
+    return np.array([_deflection_carrying(forces[j], cpl, j) for j in range(n - 1)])
+
+
+def _deflection_carrying(force: float, cpl: FloatArray, j: int) -> float:
+    """Deflection [m] at which coupling j carries ``force`` [N] (+ compression) on the middle
+    of its hysteresis band at rest, ``(1 − β_0/2)·F_L(|d|)``: the loading curve of
+    :func:`brakewave.physics.coupling.side_loading_force` inverted branch by branch (a
+    force within the slack's zero stays at the slack's edge: 0 for no force)."""
+    if force == 0.0:
+        return 0.0
+    k = 0 if force > 0.0 else pc.T_OFFSET
+    row = cpl[j]
+    target = abs(force) / (1.0 - 0.5 * row[k + pc.C_BETA])
+    slack, preload, x1 = row[k + pc.S_SLACK], row[k + pc.S_PRELOAD], row[k + pc.S_PRECOMPRESSION]
+    c1, x2, c2 = row[k + pc.S_C1], row[k + pc.S_INFLECTION], row[k + pc.S_C2]
+    stroke, solid = row[k + pc.S_STROKE], row[k + pc.S_SOLID]
+    f2 = preload + c1 * (x2 - x1)
+    f3 = f2 + c2 * (stroke - x2)
+    if target <= preload:
+        s = target / preload * x1
+    elif target <= f2:
+        s = x1 + (target - preload) / c1
+    elif target <= f3:
+        s = x2 + (target - f2) / c2
+    else:
+        s = stroke + (target - f3) / solid
+    return float(np.copysign(slack + s, force))
+
+
 def _profile(scenario: Scenario) -> tuple[FloatArray, FloatArray]:
     profile = scenario.track.profile
     if profile is None:
@@ -468,6 +532,8 @@ def assemble(scenario: Scenario, tolerance: float | None = None) -> Problem:
     v0 = scenario.initial_speed
     y0 = np.zeros(pm.state_size(n, wsp))
     y0[n : 2 * n] = v0
+    if n > 1:  # the couplings as a train coasting at v0 has them (zero without resistance)
+        y0[1:n] = coasting_deflections(veh, cpl, profile_x, profile_g, v0)
     if wsp:  # a lagged limit starts at the usable adhesion of the start, a cycle idle
         start = veh[:, pm.V_WSP_UTIL] * veh[:, pm.V_ADH_MEAN] * adh[:, 0] * veh[:, pm.V_MASS]
         lagged = veh[:, pm.V_WSP_CYCLE] == 0.0

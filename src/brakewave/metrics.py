@@ -109,6 +109,7 @@ def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
     gravity = float(y_end[4 * n])
     coupling = float(y_end[4 * n + 1])
     stored = float(sum(coupling_stored_energy(y_end[1 + j], problem.cpl, j) for j in range(n - 1)))
+    stored_0 = float(sum(coupling_stored_energy(y0[1 + j], problem.cpl, j) for j in range(n - 1)))
     lost = kinetic_0 - kinetic_end
     residual = (lost - brake - resistance - gravity - coupling) / kinetic_0
     return {
@@ -119,7 +120,7 @@ def energy_audit(problem: Problem, raw: RawSolution) -> dict[str, float]:
         "gravity_work": gravity,
         "coupling_work": coupling,
         "coupling_stored": stored,
-        "coupling_dissipated": coupling - stored,
+        "coupling_dissipated": coupling - (stored - stored_0),
         "residual": residual,
     }
 

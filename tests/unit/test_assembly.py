@@ -180,3 +180,17 @@ def test_ep_command_reaches_every_distributor_at_once(make_scenario):
     assert np.array_equal(wave_arrival_times(ep), np.full(5, 1.8))
     pneumatic = wave_arrival_times(scenario)
     assert np.all(np.diff(pneumatic) > 0)  # the wave, front to rear
+
+
+@pytest.mark.parametrize(
+    "force", [0.0, 1e3, 59e3, 60e3, 2e5, 1.2e6, 3e6, -1e3, -49e3, -1e5, -6e5, -2e6]
+)
+def test_the_coasting_deflection_carries_its_force_on_every_branch(make_scenario, force):
+    """The inverse of the loading curve (preload, both stiffnesses, solid; compression and
+    tension) on the middle of the hysteresis band: coupling_force(d, 0, z=0) = P."""
+    from brakewave.assembly import _deflection_carrying
+
+    p = assemble(make_scenario(n=2))
+    d = _deflection_carrying(force, p.cpl, 0)
+    assert_allclose(pc.coupling_force(d, 0.0, 0.0, p.cpl, 0), force, rtol=1e-12, atol=1e-6)
+    assert np.sign(d) == np.sign(force)

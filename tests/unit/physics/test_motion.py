@@ -219,3 +219,34 @@ def test_evaluate_samples_matches_train_rhs(problem):
         assert np.array_equal(brake[k], bf)
         assert np.array_equal(pressure[k], pf)
         assert np.array_equal(gravity[k], gf)
+
+
+def test_a_coasting_train_starts_in_equilibrium(make_scenario, coach):
+    """With resistance and a gradient, the couplings start deflected so that every vehicle
+    decelerates alike before its brake acts (they started undeflected and rang with up to
+    twice these forces); without resistance on level track they start undeflected."""
+    import brakewave as bw
+
+    heavy = coach.model_copy(update={"mass": 50e3, "resistance": Davis(a=900.0, c=9.0)})
+    light = coach.model_copy(update={"mass": 30e3, "resistance": Davis(a=300.0, c=3.0)})
+    scenario = make_scenario(
+        vehicles=(heavy, light, light, heavy, light),
+        running_resistance=True,
+        track=Track(gradient=0.004),
+        brake_command={"time": 20.0},
+    )
+    p = assemble(scenario)
+    n = p.n
+    dydt, cf, bf, *_ = _rhs(p, 0.0, p.y0)
+    assert np.all(bf == 0.0)  # no brake yet
+    acceleration = dydt[n : 2 * n]
+    assert_allclose(acceleration, acceleration.mean(), rtol=1e-12)
+    assert np.all(p.y0[2 * n : 3 * n - 1] == 0.0)  # mid-band
+    assert np.abs(cf).max() > 1e3  # the first heavy coach is pushed by the rest
+    result = bw.simulate(scenario)
+    before = result.time < 20.0
+    assert np.abs(result.coupling_force[before]).max() < 1.001 * np.abs(cf).max()
+    energy = result.metrics.energy
+    assert abs(energy["residual"]) < 1e-9
+    level = assemble(make_scenario(n=4))
+    assert np.all(level.y0[1:4] == 0.0)
