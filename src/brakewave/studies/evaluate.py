@@ -37,8 +37,19 @@ METRICS: dict[str, str | None] = {
 }
 
 
-def max_jerk(time: np.ndarray, acceleration: np.ndarray, stuck: np.ndarray) -> float:
-    """Largest jerk magnitude between consecutive samples of moving vehicles [m/s³].
+def max_jerk(
+    time: np.ndarray,
+    acceleration: np.ndarray,
+    stuck: np.ndarray,
+    speed: np.ndarray | None = None,
+) -> float:
+    """Largest jerk magnitude between consecutive samples of moving vehicles [m/s³], each
+    vehicle until its first stop.
+
+    After a stop a vehicle may be freed, roll back a little and stop again on its couplings
+    (stick-slip at standstill): its acceleration then jumps by a few m/s² between samples,
+    which is no jerk of the braking and dominated the metric (12 m/s³ against 1.4 m/s³ while
+    braking, for ``loco120-9x30t``).
 
     Parameters
     ----------
@@ -48,11 +59,20 @@ def max_jerk(time: np.ndarray, acceleration: np.ndarray, stuck: np.ndarray) -> f
         Acceleration of each vehicle [m/s²].
     stuck : ndarray of bool, shape (k, n)
         True where a vehicle is at rest.
+    speed : ndarray, shape (k, n), optional
+        Speed of each vehicle [m/s]: a sign change (a stop and restart between two samples)
+        counts as a stop too.
     """
     if time.shape[0] < 2:
         return 0.0
     dt = np.diff(time)[:, None]
-    moving = ~(stuck[1:] | stuck[:-1]) & (dt > 0.0)
+    stopped = stuck.astype(bool)
+    if speed is not None:  # a stop between samples: the speed changed sign
+        reversed_ = np.zeros_like(stopped)
+        reversed_[1:] = np.sign(speed[1:]) * np.sign(speed[0]) < 0.0
+        stopped = stopped | reversed_
+    braking = np.cumsum(stopped, axis=0) == 0  # until the first stop
+    moving = braking[1:] & braking[:-1] & (dt > 0.0)
     jerk = np.abs(np.diff(acceleration, axis=0)) / np.where(dt > 0.0, dt, 1.0)
     return float(np.max(jerk, where=moving, initial=0.0))
 
@@ -77,7 +97,7 @@ def evaluate(scenario: Scenario) -> dict[str, Any]:
         "stopping_distance": metrics.stopping_distance,
         "stopping_time": metrics.stopping_time,
         "max_deceleration": float(np.max(metrics.max_deceleration)),
-        "max_jerk": max_jerk(raw.t, acceleration, raw.stuck),
+        "max_jerk": max_jerk(raw.t, acceleration, raw.stuck, raw.y[:, problem.n : 2 * problem.n]),
     }
     return row | _peaks(metrics.max_compression, metrics.max_tension)
 

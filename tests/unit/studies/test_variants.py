@@ -128,3 +128,16 @@ values = ["P", "G", "R"]
         directory=Path("."),
     )
     assert {v.distributor.filling_time for v in variant(both, 1)[1].train.vehicles} == {10.0}
+
+
+def test_max_jerk_ends_at_each_vehicle_s_first_stop() -> None:
+    """A vehicle freed after its stop rolls back and is stopped by its couplings: the jumps of
+    its acceleration then (stick-slip) are no jerk of the braking."""
+    t = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
+    a = np.array([[-1.0], [-1.2], [0.0], [2.0], [-2.0]])
+    stuck = np.array([[False], [False], [True], [False], [False]])
+    assert max_jerk(t, a, stuck) == pytest.approx(2.0)  # |-1.2 + 1| / 0.1 s, before the stop
+    v = np.array([[1.0], [0.5], [-0.1], [-0.2], [0.1]])  # a stop between samples 1 and 2
+    never_held = np.zeros_like(stuck)
+    assert max_jerk(t, a, never_held, v) == pytest.approx(2.0)
+    assert max_jerk(t, a, never_held) == pytest.approx(40.0)  # without the speeds: all of it
