@@ -299,12 +299,28 @@ def _safe_name(name: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]", "_", name).strip(".") or "scenario"
 
 
-def _check_output(directory: Path) -> None:
+_OUTPUT_KINDS = {
+    "run": "vehicles.parquet",
+    "compare": "comparison.csv",
+    "study": "study.json",
+}
+"""A file that marks an output directory of each command (their summary.json differ)."""
+
+
+def _check_output(directory: Path, kind: str | None = None) -> None:
     """Fail (exit 2) before any work if the results could not be written into
     ``directory``: it, or the nearest of its parents that exists, is a file, or cannot be
-    written (permissions, a read-only file system)."""
+    written (permissions, a read-only file system); or, for the command ``kind``, it holds
+    another command's results (a run's and a study's summary.json would overwrite each other
+    and ``brakewave report`` mix them)."""
     if directory.exists() and not directory.is_dir():
         raise UserError(f"{directory}: output path exists and is not a directory")
+    for other, marker in _OUTPUT_KINDS.items():
+        if kind is not None and other != kind and (directory / marker).is_file():
+            raise UserError(
+                f"{directory}: holds the results of brakewave {other} ({marker}); choose "
+                f"another output directory for brakewave {kind}"
+            )
     existing = next(p for p in (directory, *directory.parents) if p.exists() or p == Path("/"))
     if not existing.is_dir():
         raise UserError(f"{directory}: output path lies below {existing}, which is a file")
@@ -422,7 +438,7 @@ def run(
     with _figure_processes() as figures:  # matplotlib loads meanwhile
         loaded = _load(scenario)
         directory = output if output is not None else OUTPUT_ROOT / _safe_name(loaded.name)
-        _check_output(directory)
+        _check_output(directory, "run")
         result = _simulate(loaded, engine, tolerance)
         payloads = _render(result, figures)
     if report:
@@ -437,13 +453,21 @@ def run(
 
 
 def _warn_stale(directory: Path, payloads: dict[str, bytes]) -> None:
-    """Point out a report of an earlier run left beside this run's files."""
+    """Point out a report or figures of an earlier run left beside this run's files."""
     from brakewave.report import REPORT_FILE
 
     if REPORT_FILE not in payloads and (directory / REPORT_FILE).exists():
         stderr.print(
             f"note: {directory / REPORT_FILE} is from an earlier run (this run wrote no "
             "report; add --report to replace it)"
+        )
+    figures = [name for group in _FIGURE_GROUPS for name in group]
+    stale = [f for f in figures if f not in payloads and (directory / f).exists()]
+    if stale:
+        stderr.print(
+            f"note: {', '.join(stale)} in {directory} {'is' if len(stale) == 1 else 'are'} from "
+            "an earlier run (this run has nothing to draw there)",
+            markup=False,
         )
 
 
@@ -631,7 +655,7 @@ def compare(
     if len(scenarios) < 2:
         raise UserError("compare needs at least two scenarios")
     loaded = [_load(name) for name in scenarios]
-    _check_output(output)
+    _check_output(output, "compare")
     results = [_simulate(s, engine, tolerance) for s in loaded]
     labels = _labels(loaded)
     payloads = render_comparison(results, labels)

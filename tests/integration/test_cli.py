@@ -391,3 +391,32 @@ def test_a_single_vehicle_has_no_coupling_numbers_in_compare(runner, tmp_path) -
     assert outcome.exit_code == 0, outcome.output
     row = next(line for line in outcome.stdout.splitlines() if "│ one" in line)
     assert "None" not in row and row.count("n/a") == 4
+
+
+def test_one_command_s_output_directory_is_refused_to_another(runner, tmp_path) -> None:
+    """A run into a study's directory overwrote its summary.json (and the other way round),
+    and ``brakewave report`` then mixed the two."""
+    study_dir = tmp_path / "study"
+    study_dir.mkdir()
+    (study_dir / "study.json").write_text("{}")
+    outcome = runner.invoke(app, ["run", "-o", str(study_dir)])
+    assert outcome.exit_code == 2
+    assert "holds the results of brakewave study (study.json)" in outcome.stderr
+    assert sorted(p.name for p in study_dir.iterdir()) == ["study.json"]
+    run_dir = tmp_path / "run"
+    run_dir.mkdir()
+    (run_dir / "vehicles.parquet").write_text("")
+    spec = tmp_path / "s.toml"
+    spec.write_text('base = "coaches-10x30t"\n')
+    outcome = runner.invoke(app, ["study", str(spec), "-o", str(run_dir)])
+    assert outcome.exit_code == 2
+    assert "holds the results of brakewave run" in outcome.stderr
+
+
+def test_figures_of_an_earlier_run_are_pointed_out(runner, tmp_path) -> None:
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "adhesion.png").write_bytes(b"old")  # as a WSP case writes; the founding case not
+    outcome = runner.invoke(app, ["run", "-o", str(out)])
+    assert outcome.exit_code == 0, outcome.output
+    assert "note: adhesion.png in" in outcome.stderr and "from an earlier run" in outcome.stderr

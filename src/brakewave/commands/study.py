@@ -53,7 +53,7 @@ def study(
     except ScenarioError as error:
         raise UserError(str(error)) from error
     directory = output if output is not None else _OUTPUT_ROOT / _safe_name(loaded.name)
-    _check_output(directory)
+    _check_output(directory, "study")
     stderr.print(f"study {loaded.name}: {count(loaded):,} variants", markup=False)
     try:
         run = _run(loaded, directory, workers, scheduler, stderr)
