@@ -117,3 +117,19 @@ def test_failed_and_moving_variants_are_counted_and_named(tmp_path) -> None:
     assert "note: 1 had not stopped at solver.max_time and 2 failed (2 step limit reached)" in text
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert summary["exceedance"]["stopping_distance"]["not_stopped"] == 1
+
+
+def test_the_peaks_couplings_are_whole_numbers_and_missing_without_a_load(tmp_path) -> None:
+    """They were floats (5.0), and an EP train braking at once (no load: 3e-15 N) still named
+    coupling 9 for its tension."""
+    path = tmp_path / "ep.toml"
+    path.write_text(
+        'base = "coaches-10x30t"\n[[grid]]\nfield = "brake_command.transmission"\n'
+        'values = ["pneumatic", "ep"]\n'
+    )
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    table = pd.read_parquet(tmp_path / "o" / "results.parquet")
+    assert str(table["max_tension_coupling"].dtype) == "Int64"
+    assert table["max_tension_coupling"][0] == 7 and table["max_compression_coupling"][0] == 5
+    assert pd.isna(table["max_compression_coupling"][1])

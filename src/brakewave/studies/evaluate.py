@@ -102,8 +102,13 @@ def evaluate(scenario: Scenario) -> dict[str, Any]:
     return row | _peaks(metrics.max_compression, metrics.max_tension)
 
 
+_NONE = 1e-6
+"""[N] A peak up to this is rounding (an EP train braking at once: 3e-15 N), not a load."""
+
+
 def _peaks(compression: np.ndarray, tension: np.ndarray) -> dict[str, Any]:
-    """Train peaks of compression and tension [N] and their couplings (NaN for one vehicle)."""
+    """Train peaks of compression and tension [N] and their couplings (NaN for one vehicle,
+    and for a peak of at most 1 µN, rounding: no coupling was loaded that way)."""
     if compression.size == 0:
         nan = float("nan")
         return dict.fromkeys(
@@ -113,7 +118,7 @@ def _peaks(compression: np.ndarray, tension: np.ndarray) -> dict[str, Any]:
     jc, jt = int(np.argmax(compression)), int(np.argmax(tension))
     return {
         "max_compression": float(compression[jc]),
-        "max_compression_coupling": float(jc + 1),
+        "max_compression_coupling": float(jc + 1) if compression[jc] > _NONE else float("nan"),
         "max_tension": float(tension[jt]),
-        "max_tension_coupling": float(jt + 1),
+        "max_tension_coupling": float(jt + 1) if tension[jt] > _NONE else float("nan"),
     }

@@ -262,10 +262,14 @@ def _source(study: Study, todo, workers: int | None, scheduler: str | None):
 
 
 def assemble_table(directory: str | Path) -> pd.DataFrame:
-    """All chunk files of ``directory`` as one table, sorted by variant id."""
+    """All chunk files of ``directory`` as one table, sorted by variant id; the couplings of
+    the peaks as whole numbers (missing where there is none)."""
     paths = sorted((Path(directory) / _CHUNK_DIR).glob("chunk-*.parquet"))
     tables = [pd.read_parquet(path) for path in paths]
     table = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame({"variant": []})
+    for column in ("max_compression_coupling", "max_tension_coupling"):
+        if column in table:
+            table[column] = table[column].round().astype("Int64")
     return table.sort_values("variant", kind="stable").reset_index(drop=True)
 
 
