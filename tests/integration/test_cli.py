@@ -401,7 +401,7 @@ def test_one_command_s_output_directory_is_refused_to_another(runner, tmp_path) 
     (study_dir / "study.json").write_text("{}")
     outcome = runner.invoke(app, ["run", "-o", str(study_dir)])
     assert outcome.exit_code == 2
-    assert "holds the results of brakewave study (study.json)" in outcome.stderr
+    assert "holds the results of brakewave study (study.json)" in " ".join(outcome.stderr.split())
     assert sorted(p.name for p in study_dir.iterdir()) == ["study.json"]
     run_dir = tmp_path / "run"
     run_dir.mkdir()
@@ -410,7 +410,7 @@ def test_one_command_s_output_directory_is_refused_to_another(runner, tmp_path) 
     spec.write_text('base = "coaches-10x30t"\n')
     outcome = runner.invoke(app, ["study", str(spec), "-o", str(run_dir)])
     assert outcome.exit_code == 2
-    assert "holds the results of brakewave run" in outcome.stderr
+    assert "holds the results of brakewave run" in " ".join(outcome.stderr.split())
 
 
 def test_figures_of_an_earlier_run_are_pointed_out(runner, tmp_path) -> None:
@@ -419,4 +419,5 @@ def test_figures_of_an_earlier_run_are_pointed_out(runner, tmp_path) -> None:
     (out / "adhesion.png").write_bytes(b"old")  # as a WSP case writes; the founding case not
     outcome = runner.invoke(app, ["run", "-o", str(out)])
     assert outcome.exit_code == 0, outcome.output
-    assert "note: adhesion.png in" in outcome.stderr and "from an earlier run" in outcome.stderr
+    text = " ".join(outcome.stderr.split())  # (rich wraps at the terminal's width)
+    assert "note: adhesion.png in" in text and "is from an earlier run" in text

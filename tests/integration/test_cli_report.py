@@ -102,5 +102,6 @@ def test_a_damaged_table_is_a_user_error(run_dir, tmp_path, damaged) -> None:
     (copy / damaged).write_text("garbage" if damaged.endswith("parquet") else "a,b\n1,2\n")
     result = CliRunner().invoke(app, ["report", str(copy)])
     assert result.exit_code == 2, result.output
-    assert "unreadable results table" in result.output and "Traceback" not in result.output
+    text = " ".join(result.output.split())  # (rich wraps at the terminal's width)
+    assert "unreadable results table" in text and "Traceback" not in text
     assert not (copy / "report.html").exists()

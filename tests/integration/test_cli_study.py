@@ -95,7 +95,8 @@ def test_an_invalid_draw_leaves_nothing_and_the_corrected_study_runs(tmp_path) -
     path.write_text(DRAW)
     args = ["study", str(path), "-o", str(out), "--workers", "1"]
     result = CliRunner().invoke(app, args)
-    assert result.exit_code == 2 and "drew an invalid train.vehicles" in result.output
+    assert result.exit_code == 2
+    assert "drew an invalid train.vehicles" in " ".join(result.output.split())
     assert not out.exists()
     path.write_text(DRAW + 'low = "20 t"\nhigh = "40 t"\n')
     result = CliRunner().invoke(app, args)
