@@ -208,8 +208,10 @@ def _failure_message(scenario: Any, error: Exception) -> str:
             f" (solver.max_steps = {scenario.solver.max_steps:,}: raise max_steps in the "
             "[solver] table of the scenario file)"
         )
+    from brakewave.io.library import LIBRARY_LABEL
+
     source = scenario.source_file or ""
-    packaged = not source or source.startswith("<")  # a packaged case: its name
+    packaged = not source or source.startswith(LIBRARY_LABEL)  # a packaged case: its name
     return f"{scenario.name if packaged else source}: {text}"
 
 

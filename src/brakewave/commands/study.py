@@ -146,9 +146,10 @@ def _note_statuses(statuses: dict[str, int]) -> None:
     """Say how many variants failed or had not stopped: their metrics are NaN, left out of
     the statistics (the status column of the results says which)."""
     from brakewave.cli import stderr
+    from brakewave.engines.common import STATUS
 
-    failed = {k: v for k, v in statuses.items() if k not in ("train stopped", "time limit reached")}
-    moving = statuses.get("time limit reached", 0)
+    failed = {k: v for k, v in statuses.items() if k not in (STATUS[0], STATUS[1])}
+    moving = statuses.get(STATUS[1], 0)
     parts = []
     if moving:
         parts.append(f"{moving:,} had not stopped at solver.max_time")

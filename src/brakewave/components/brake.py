@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from itertools import pairwise
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
@@ -42,6 +42,7 @@ __all__ = [
     "FrictionCurve",
     "KarwatzkiFriction",
     "TrackBrake",
+    "for_position",
 ]
 
 
@@ -105,7 +106,19 @@ POSITION_TIMES = ("filling_time", "first_phase_time", "release_time")
 """The distributor's times that follow its brake position unless given. A table (or a
 study's variant) that changes ``brake_position`` drops the ones inherited with the old
 position, so that extending a P vehicle with ``brake_position = "G"`` fills in G's 24 s, not
-the parent's 4 s (brakewave.io._types, brakewave.studies.paths)."""
+the parent's 4 s (:func:`for_position`, used by brakewave.io._types and
+brakewave.studies.paths)."""
+
+
+def for_position(table: dict[str, Any], position: object, keep: tuple[str, ...] = ()) -> dict:
+    """A distributor's raw ``table`` about to get the brake position ``position``: without
+    the :data:`POSITION_TIMES` it holds for its old position (but those in ``keep``), so
+    that the new position's apply; the table itself if the position stays."""
+    if table.get("brake_position", "P") == position:
+        return table
+    return {k: v for k, v in table.items() if k not in POSITION_TIMES or k in keep}
+
+
 """Registry: brake position → its default filling-diagram times [s]."""
 
 

@@ -18,7 +18,7 @@ from typing import Any, Generic, TypeVar
 
 from pydantic import BaseModel
 
-from brakewave.components.brake import POSITION_TIMES
+from brakewave.components.brake import for_position
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import Origin, did_you_mean, validate
 
@@ -51,9 +51,8 @@ def merge(base: Layered, top: Layered) -> Layered:
 
 def _merge_dicts(base: Mapping[str, Any], top: Mapping[str, Any]) -> dict[str, Any]:
     merged = dict(base)
-    if "brake_position" in top and top["brake_position"] != base.get("brake_position", "P"):
-        for key in POSITION_TIMES:  # the old position's times: the new one's apply
-            merged.pop(key, None)
+    if "brake_position" in top:  # the old position's times go: the new one's apply
+        merged = dict(for_position(merged, top["brake_position"]))
     for key, value in top.items():
         old = merged.get(key)
         if isinstance(old, dict) and isinstance(value, dict) and not _retagged(old, value):

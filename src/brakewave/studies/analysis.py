@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from brakewave.engines.common import STATUS
 from brakewave.studies.evaluate import METRICS
 
 __all__ = [
@@ -92,8 +93,8 @@ def _counts(values: np.ndarray) -> dict[str, Any]:
     }
 
 
-_NOT_STOPPED = "time limit reached"
-"""The status of a variant still moving at ``max_time`` (brakewave.engines.common.STATUS)."""
+_NOT_STOPPED = STATUS[1]
+"""The status of a variant still moving at ``max_time``."""
 _UNBOUNDED = ("stopping_distance", "stopping_time")
 """Metrics a variant that has not stopped exceeds whatever its limit."""
 

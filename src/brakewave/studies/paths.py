@@ -29,7 +29,7 @@ from typing import Any, get_args
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
-from brakewave.components.brake import POSITION_TIMES
+from brakewave.components.brake import POSITION_TIMES, for_position
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import did_you_mean
 from brakewave.scenario import Scenario
@@ -203,10 +203,11 @@ def _change_position(data: Any, location: Location, value: Any, assigned: set) -
     """``data`` without the position's times beside ``location`` if ``value`` changes it."""
     parent = location[:-1]
     table = _get(data, parent)
-    if not isinstance(table, Mapping) or table.get("brake_position", "P") == value:
+    if not isinstance(table, Mapping):
         return data
-    kept = {k: v for k, v in table.items() if k not in POSITION_TIMES or (*parent, k) in assigned}
-    return _set(data, parent, kept)
+    given = tuple(k for k in POSITION_TIMES if (*parent, k) in assigned)
+    retimed = for_position(dict(table), value, keep=given)
+    return _set(data, parent, retimed) if len(retimed) < len(table) else data
 
 
 def _get(node: Any, location: Location) -> Any:
