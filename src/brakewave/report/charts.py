@@ -377,11 +377,13 @@ def bar_chart(
     chart_id: str,
     colour: str = TAB10[0],
     limit: float | None = None,
+    colours: Sequence[str | None] | None = None,
 ) -> str:
     """Horizontal bars (one per label, the first at the top) around a zero line; for
     signed values such as correlation coefficients. The axis runs from ``-limit`` to
     ``limit`` (1 for a correlation, so that bar lengths compare across charts), by default
-    the largest magnitude; a NaN value is drawn as no bar and labelled ``n/a``."""
+    the largest magnitude; a NaN value is drawn as no bar and labelled ``n/a``. Bars are
+    ``colour`` when positive, red when negative, unless ``colours`` gives a bar its own."""
     vals = np.asarray(values, dtype=float)
     finite = vals[np.isfinite(vals)]
     largest = float(np.abs(finite).max()) if finite.size else 1.0
@@ -398,10 +400,11 @@ def bar_chart(
         f'y="{height - BOTTOM + 16}" text-anchor="middle" font-size="11">{_ticklabel(t)}</text>'
         for t in nice_ticks(-bound, bound, 5)
     ]
+    own = list(colours) if colours is not None else [None] * len(labels)
     for k, (label, v) in enumerate(zip(labels, vals, strict=True)):
         y = TOP + 26 * k
         a, b = sorted((float(sx(0.0)), float(sx(v if math.isfinite(v) else 0.0))))
-        fill = colour if v >= 0 else TAB10[3]
+        fill = own[k] or (colour if v >= 0 else TAB10[3])
         shown, exact = (f"{v:.2f}", f"{v:.3f}") if math.isfinite(v) else ("n/a", "n/a")
         parts.append(
             f'<text x="{x0 - 50}" y="{y + 17}" text-anchor="end" font-size="12">'

@@ -6,8 +6,10 @@ The input is the tidy results table of :mod:`brakewave.studies` (one row per var
 :data:`brakewave.studies.evaluate.METRICS` and ``status``) and its ``summary.json`` contents
 (:func:`brakewave.studies.summary`), whose exceedance probabilities are shown as given.
 
-Sensitivity is Spearman's rank correlation between each parameter and each metric (robust to
-monotonic non-linearity; no extra dependency).
+Sensitivity is Spearman's rank correlation between each numeric parameter and each metric
+(robust to monotonic non-linearity; no extra dependency), and for a factor without an order
+(a brake position, the composition) the correlation ratio η of the metric's ranks over its
+levels, drawn grey: both as in :mod:`brakewave.studies.analysis`.
 """
 
 from __future__ import annotations
@@ -33,12 +35,14 @@ METRICS = {
     "max_jerk": ("max jerk", 1.0, "m/s³"),
 }
 PERCENTILES = (1, 5, 10, 50, 90, 95, 99)  # [%]
+_FACTOR = "#7f7f7f"  # matplotlib's tab:grey, the factors' bars in tornado.png
 #: Card labels and units of the key figures of ``summary.json`` (others shown by their key).
 _CARDS = {"study_file": ("study file", ""), "output_step": ("output step", " s")}
 
 
 def _split(frame: pd.DataFrame) -> tuple[list[str], list[str]]:
-    """(metric columns, numeric parameter columns) of a study table."""
+    """(metric columns, numeric parameter columns) of a study table (factors without an
+    order: :func:`brakewave.studies.analysis.factor_columns`)."""
     from brakewave.studies.evaluate import METRICS as STUDY_METRICS
 
     metrics = [c for c in METRICS if c in frame.columns]
@@ -108,18 +112,31 @@ def histogram_chart(frame: pd.DataFrame, metric: str, bins: int = 30) -> str:
 
 
 def sensitivity_chart(frame: pd.DataFrame, metric: str, params: list[str]) -> str:
-    """Spearman rank correlation of each parameter with ``metric``."""
+    """Spearman rank correlation of each numeric parameter ``params`` with ``metric``, and
+    the correlation ratio η of each factor without an order (grey, labelled "(η)")."""
+    from brakewave.studies.analysis import factor_sensitivity
+
     ranks = frame[[*params, metric]].rank()
     rho = [float(ranks[p].corr(ranks[metric])) for p in params]
+    eta = factor_sensitivity(frame, metric)
     svg = bar_chart(
-        params,
-        rho,
+        [*params, *(f"{name} (η)" for name in eta)],
+        [*rho, *eta.values()],
         title=f"Sensitivity: {METRICS[metric][0]}",
         chart_id=f"sens-{metric}",
-        xlabel="Spearman rank correlation [-]",
+        xlabel="Spearman rank correlation ρ; correlation ratio η [-]"
+        if eta
+        else ("Spearman rank correlation [-]"),
         limit=1.0,
+        colours=[None] * len(params) + [_FACTOR] * len(eta),
     )
-    return figure(svg, f"Rank correlation of every varied parameter with the {METRICS[metric][0]}.")
+    caption = f"Rank correlation of every varied parameter with the {METRICS[metric][0]}."
+    if eta:
+        caption += (
+            " Grey: the correlation ratio η of a factor without an order (0: no influence on"
+            " the metric's rank, 1: its level alone decides it)."
+        )
+    return figure(svg, caption)
 
 
 def exceedance_table(summary: dict[str, Any]) -> str:
@@ -145,12 +162,15 @@ def render_study_report(table: pd.DataFrame, summary: dict[str, Any]) -> str:
         f"{exceedance_chart(table, m)}</div>"
         for m in metrics
     )
+    from brakewave.studies.analysis import factor_columns
+
+    varied = len(params) + len(factor_columns(table))
     sens = (
         "".join(sensitivity_chart(table, m, params) for m in metrics)
-        if params
-        else ("<p>No varied numeric parameter.</p>")
+        if varied
+        else ("<p>No varied parameter.</p>")
     )
-    items = [card("variants", f"{len(table):,d}"), card("varied parameters", str(len(params)))]
+    items = [card("variants", f"{len(table):,d}"), card("varied parameters", str(varied))]
     items += [
         card(_CARDS.get(k, (k, ""))[0], f"{v}{_CARDS.get(k, (k, ''))[1]}")
         for k, v in summary.items()

@@ -7,6 +7,19 @@ Sensitivity Analysis: The Primer*, Wiley 2008, §1.2.3): ρ = +1 when the metric
 monotonically with the parameter, 0 when it does not depend on it in rank. Per-item parameters
 (one column per vehicle) are ranked column by column.
 
+A factor without an order (a brake position, a transmission, a ``choice`` of names, the
+composition) has no sign of influence; its sensitivity is the correlation ratio η of the
+metric's ranks over the factor's levels,
+
+    η² = Σ_g n_g (r̄_g − r̄)² / Σ_k (r_k − r̄)²
+
+(Pearson's correlation ratio; η² is the first-order sensitivity index V(E[Y|X])/V(Y) of the
+ranks, Saltelli et al. 2008, ch. 1, and (N − 1)·η² is the Kruskal–Wallis statistic H, Kruskal
+& Wallis, *J. Am. Stat. Assoc.* 47, 1952): 1 when the level alone decides the metric (it is
+the same for every variant of a level), 0 when every level has the same mean rank. η² is the largest squared correlation of the ranks
+with any function of the factor, so a factor with levels in an order has η ≥ |ρ|; both lie in
+[0, 1] and are drawn on one chart, η without a sign.
+
 Figures use :class:`matplotlib.figure.Figure` (no pyplot) and are returned as PNG bytes.
 """
 
@@ -28,6 +41,8 @@ from brakewave.studies.evaluate import METRICS
 __all__ = [
     "PERCENTILES",
     "exceedance",
+    "factor_columns",
+    "factor_sensitivity",
     "histograms_figure",
     "parameter_columns",
     "render_analysis",
@@ -42,6 +57,7 @@ PERCENTILES = (1, 5, 50, 95, 99)
 _PLOTTED = ("stopping_distance", "max_compression", "max_tension", "max_deceleration", "max_jerk")
 _SENSITIVITY_OF = ("stopping_distance", "max_compression")
 _FIXED = {"variant", "sample", "composition", "status", "steps"}
+_IDS = {"variant", "sample", "status", "steps"}
 #: Axis label and display scale of the plotted metrics (the table stays SI: N shown as kN).
 _DISPLAY = {
     "stopping_distance": ("stopping distance [m]", 1.0),
@@ -59,6 +75,14 @@ def parameter_columns(table: pd.DataFrame) -> list[str]:
     names = [c for c in table.columns if c not in _FIXED and c not in METRICS]
     numeric = [c for c in names if pd.api.types.is_numeric_dtype(table[c])]
     return [c for c in numeric if table[c].nunique(dropna=True) > 1]
+
+
+def factor_columns(table: pd.DataFrame) -> list[str]:
+    """The varied factors of ``table`` without an order: non-numeric columns that take more
+    than one value, the composition included."""
+    names = [c for c in table.columns if c not in _IDS and c not in METRICS]
+    factors = [c for c in names if not pd.api.types.is_numeric_dtype(table[c])]
+    return [c for c in factors if table[c].nunique(dropna=True) > 1]
 
 
 def _finite(values: pd.Series) -> np.ndarray:
@@ -130,6 +154,21 @@ def sensitivity(table: pd.DataFrame, metric: str) -> dict[str, float]:
     return ranks
 
 
+def factor_sensitivity(table: pd.DataFrame, metric: str) -> dict[str, float]:
+    """Correlation ratio η of the ranks of ``metric`` with each factor of
+    :func:`factor_columns` [-] (module docstring), over the variants with a finite metric."""
+    values = table[metric].to_numpy(dtype=float, na_value=np.nan)
+    rows = table[np.isfinite(values)]
+    ranks = rows[metric].rank()
+    spread = float(((ranks - ranks.mean()) ** 2).sum())
+    ratios = {}
+    for column in factor_columns(table):
+        groups = ranks.groupby(rows[column].astype(str), sort=False)
+        between = float((groups.count() * (groups.mean() - ranks.mean()) ** 2).sum())
+        ratios[column] = math.sqrt(between / spread) if spread > 0.0 else 0.0
+    return ratios
+
+
 def summary(table: pd.DataFrame, study: Any) -> dict[str, Any]:
     """Contents of ``summary.json``: counts, statistics per metric, exceedance probabilities
     and sensitivities (SI units; see :data:`~brakewave.studies.evaluate.METRICS`)."""
@@ -149,6 +188,9 @@ def summary(table: pd.DataFrame, study: Any) -> dict[str, Any]:
         },
         "exceedance": exceedance(table, study.limits),
         "sensitivity": {m: sensitivity(table, m) for m in _SENSITIVITY_OF if m in table},
+        "factor_sensitivity": {
+            m: factor_sensitivity(table, m) for m in _SENSITIVITY_OF if m in table
+        },
     }
 
 
@@ -177,24 +219,46 @@ def histograms_figure(table: pd.DataFrame, limits: Mapping[str, float]) -> Any:
     return figure
 
 
-def tornado_figure(sensitivities: Mapping[str, Mapping[str, float]], top: int = 12) -> Any:
-    """Horizontal bars of the rank correlations, largest magnitude on top, per metric."""
+_FACTOR_COLOUR = "tab:grey"
+"""Colour of a factor's η bar (as in the report): no sign, neither the blue nor the red of ρ."""
+
+
+def _ranked(
+    numeric: Mapping[str, float], factors: Mapping[str, float], top: int
+) -> list[tuple[str, float, bool]]:
+    """(name, value, is a factor) of the ``top`` largest |ρ| and η, smallest first."""
+    items = [(k, v, False) for k, v in numeric.items()] + [(k, v, True) for k, v in factors.items()]
+    return sorted(items, key=lambda item: abs(item[1]))[-top:]
+
+
+def tornado_figure(
+    sensitivities: Mapping[str, Mapping[str, float]],
+    top: int = 12,
+    factors: Mapping[str, Mapping[str, float]] | None = None,
+) -> Any:
+    """Horizontal bars of the rank correlations ρ (and of the factors' correlation ratios η,
+    grey, labelled "(η)"), largest magnitude on top, per metric."""
     from matplotlib.figure import Figure
 
-    metrics = list(sensitivities)
+    factors = factors or {}
+    metrics = list(dict.fromkeys([*sensitivities, *factors]))
     figure = Figure(figsize=(6 * max(len(metrics), 1), 0.35 * top + 1.5), layout="constrained")
     for axes, metric in zip(
         figure.subplots(1, max(len(metrics), 1), squeeze=False)[0], metrics, strict=False
     ):
-        ranked = sorted(sensitivities[metric].items(), key=lambda kv: abs(kv[1]))[-top:]
-        names = [name for name, _ in ranked]
-        values = [value for _, value in ranked]
-        colours = ["tab:blue" if v >= 0 else "tab:red" for v in values]  # as in the report
+        ranked = _ranked(sensitivities.get(metric, {}), factors.get(metric, {}), top)
+        names = [f"{name} (η)" if factor else name for name, _, factor in ranked]
+        values = [value for _, value, _ in ranked]
+        colours = [  # as in the report
+            _FACTOR_COLOUR if factor else "tab:blue" if v >= 0 else "tab:red"
+            for _, v, factor in ranked
+        ]
         axes.barh(range(len(values)), values, color=colours)
         axes.set_yticks(range(len(values)), names, fontsize=7)
         axes.set_xlim(-1.0, 1.0)
         axes.axvline(0.0, color="black", linewidth=0.8)
-        axes.set_xlabel(f"rank correlation with {metric} [-]")
+        label = "rank correlation ρ" + (", correlation ratio η" if factors.get(metric) else "")
+        axes.set_xlabel(f"{label} with {metric} [-]")
     return figure
 
 
@@ -202,29 +266,59 @@ def scatter_figure(
     table: pd.DataFrame,
     sensitivities: Mapping[str, Mapping[str, float]],
     units: Mapping[str, str] | None = None,
+    factors: Mapping[str, Mapping[str, float]] | None = None,
 ) -> Any:
     """Each metric of the sensitivity chart against its most influential parameter, one
     colour per composition; ``units`` gives the SI unit of a parameter column (``""`` for a
-    fraction), shown in its axis label."""
+    fraction), shown in its axis label. A factor (``factors``: its η) is drawn as one column
+    of points per level, spread sideways by a fixed jitter."""
     from matplotlib.figure import Figure
 
     units = units or {}
-    metrics = [m for m in sensitivities if sensitivities[m]]
+    factors = factors or {}
+    metrics = [
+        m
+        for m in dict.fromkeys([*sensitivities, *factors])
+        if _influences(m, sensitivities, factors)
+    ]
     figure = Figure(figsize=(5 * max(len(metrics), 1), 4), layout="constrained")
     groups = list(table.groupby("composition", sort=False)) if "composition" in table else []
     for axes, metric in zip(
         figure.subplots(1, max(len(metrics), 1), squeeze=False)[0], metrics, strict=False
     ):
-        parameter = max(sensitivities[metric], key=lambda name: abs(sensitivities[metric][name]))
+        parameter, _, factor = _ranked(sensitivities.get(metric, {}), factors.get(metric, {}), 1)[
+            -1
+        ]
         label, scale = _DISPLAY.get(metric, (f"{metric} [{METRICS.get(metric)}]", 1.0))
+        levels = list(dict.fromkeys(table[parameter].astype(str))) if factor else []
         for name, rows in groups or [(None, table)]:
-            axes.scatter(rows[parameter], rows[metric] / scale, s=6, alpha=0.5, label=name)
+            x = rows[parameter]
+            if factor:
+                jitter = (
+                    (rows["variant"].to_numpy() * 0.618034) % 1.0 - 0.5
+                    if "variant" in rows
+                    else 0.0
+                )
+                x = x.astype(str).map(levels.index).to_numpy() + 0.6 * jitter
+            axes.scatter(x, rows[metric] / scale, s=6, alpha=0.5, label=name)
         if groups:
             axes.legend(title="composition", fontsize="small")
-        unit = units.get(parameter)
-        axes.set_xlabel(parameter if unit is None else f"{parameter} [{unit or '-'}]")
+        if factor:
+            axes.set_xticks(range(len(levels)), levels, fontsize=7)
+            axes.set_xlabel(parameter)
+        else:
+            unit = units.get(parameter)
+            axes.set_xlabel(parameter if unit is None else f"{parameter} [{unit or '-'}]")
         axes.set_ylabel(label)
     return figure
+
+
+def _influences(
+    metric: str,
+    sensitivities: Mapping[str, Mapping[str, float]],
+    factors: Mapping[str, Mapping[str, float]],
+) -> bool:
+    return bool(sensitivities.get(metric)) or bool(factors.get(metric))
 
 
 def parameter_units(study: Any) -> dict[str, str]:
@@ -253,10 +347,11 @@ def render_analysis(table: pd.DataFrame, study: Any) -> dict[str, bytes]:
     content = summary(table, study)
     payloads = {"summary.json": json.dumps(_jsonable(content), indent=2).encode()}
     payloads["histograms.png"] = _png(histograms_figure(table, study.limits))
-    if any(content["sensitivity"].values()):
-        payloads["tornado.png"] = _png(tornado_figure(content["sensitivity"]))
+    numeric, factors = content["sensitivity"], content["factor_sensitivity"]
+    if any(numeric.values()) or any(factors.values()):
+        payloads["tornado.png"] = _png(tornado_figure(numeric, factors=factors))
         units = _units_of(list(table.columns), parameter_units(study))
-        payloads["scatter.png"] = _png(scatter_figure(table, content["sensitivity"], units))
+        payloads["scatter.png"] = _png(scatter_figure(table, numeric, units, factors))
     return payloads
 
 

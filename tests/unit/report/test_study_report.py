@@ -92,3 +92,26 @@ def test_study_cards_are_labelled_with_units() -> None:
     )
     assert '<div class="v">0.1 s</div><div class="k">output step</div>' in html
     assert '<div class="k">study file</div>' in html
+
+
+def test_a_factor_without_an_order_is_shown_with_its_correlation_ratio() -> None:
+    """A brake position varied as strings was not in the sensitivity chart, and a study that
+    varied only the composition said "No varied numeric parameter"."""
+    table = _table(400).assign(
+        composition=np.where(np.arange(400) < 200, "coaches", "loco-front"),
+    )
+    table["max_tension"] += np.where(table["composition"] == "loco-front", 1e4, 0.0)
+    html = render_study_report(table, {"name": "s"})
+    tension = html.split('data-chart="sens-max_tension"')[1].split("</svg>")[0]
+    # two separated levels of 200 variants: η = √(3/4 · N²/(N² − 1)) = 0.866
+    assert "composition (η): 0.866" in tension and 'fill="#7f7f7f"' in tension
+    assert "correlation ratio η" in html.split('data-chart="sens-max_tension"')[1]
+    only = pd.DataFrame(
+        {
+            "variant": np.arange(6),
+            "composition": ["a", "b"] * 3,
+            "stopping_distance": [1.0, 2.0] * 3,
+        }
+    )
+    html = render_study_report(only, {"name": "s"})
+    assert "No varied" not in html and "composition (η): 1.000" in html

@@ -141,3 +141,85 @@ def test_a_variant_still_moving_exceeds_any_stopping_distance_limit() -> None:
     }
     assert out["max_compression"]["probability"] == 1 / 3  # a peak is known while moving
     assert out["max_compression"]["not_stopped"] == 0
+
+
+def test_a_factor_without_an_order_gets_its_correlation_ratio() -> None:
+    """A brake position or a composition (strings) was left out of the sensitivities: the
+    study said nothing about the factor that mattered most. Its η of the metric's ranks is
+    1 when the level decides the metric, 0 when the levels do not differ in rank, and
+    (N − 1)·η² is the Kruskal–Wallis H (scipy's, with its tie correction)."""
+    from scipy.stats import kruskal
+
+    from brakewave.studies.analysis import factor_columns, factor_sensitivity
+
+    rng = np.random.default_rng(7)
+    level = np.array(["G", "P", "R"])[np.arange(90) % 3]
+    noise = rng.normal(0.0, 1.0, 90)
+    table = pd.DataFrame(
+        {
+            "variant": np.arange(90),
+            "composition": np.where(np.arange(90) < 45, "a", "b"),
+            "position": level,
+            "same": "x",  # one value: not varied
+            "stopping_distance": np.select([level == "G", level == "P"], [3.0, 1.0], 2.0),
+            "max_compression": noise + (level == "R") * 1.0,
+            "status": "train stopped",
+        }
+    )
+    assert factor_columns(table) == ["composition", "position"]
+    assert factor_sensitivity(table, "stopping_distance")["position"] == pytest.approx(1.0)
+    eta = factor_sensitivity(table, "max_compression")["position"]
+    groups = [table["max_compression"][level == g] for g in ("G", "P", "R")]
+    assert (90 - 1) * eta**2 == pytest.approx(kruskal(*groups).statistic, rel=1e-12)
+    assert 0.3 < eta < 0.9
+    # levels with the same ranks: no influence
+    balanced = table.assign(max_compression=np.tile([1.0, 2.0, 3.0, 3.0, 2.0, 1.0], 15))
+    assert factor_sensitivity(balanced, "max_compression")["composition"] == pytest.approx(0.0)
+    # a variant without a metric (failed) is left out, not ranked
+    failed = table.assign(
+        stopping_distance=np.where(np.arange(90) == 0, np.nan, 1.0 * (level == "G"))
+    )
+    assert factor_sensitivity(failed, "stopping_distance")["position"] == pytest.approx(1.0)
+
+
+def test_factors_appear_in_the_summary_and_the_figures() -> None:
+    from matplotlib.colors import to_hex
+
+    n = 60
+    level = np.where(np.arange(n) % 2 == 0, "G", "P")
+    x = np.linspace(0.3, 0.4, n)
+    table = pd.DataFrame(
+        {
+            "variant": np.arange(n),
+            "sample": np.arange(n),
+            "brake_position": level,
+            "friction": x,
+            "stopping_distance": 2000.0 + 500.0 * (level == "G") - 1000.0 * x,
+            "max_compression": 1e4 * (level == "P") + 1e3 * x,
+            "status": "train stopped",
+        }
+    )
+    study = SimpleNamespace(name="t", file="t.toml", seed=1, output_step=0.1, limits={})
+    content = summary(table, study)
+    assert content["factor_sensitivity"]["max_compression"]["brake_position"] == pytest.approx(
+        0.866, abs=1e-3
+    )  # two separated levels of 30 ranks each: η² = 3/4 · N²/(N² − 1)
+    payloads = render_analysis(table, study)
+    assert {"tornado.png", "scatter.png"} <= set(payloads)
+
+    from brakewave.studies.analysis import scatter_figure, tornado_figure
+
+    figure = tornado_figure(content["sensitivity"], factors=content["factor_sensitivity"])
+    axes = figure.axes[1]  # max_compression
+    labels = [t.get_text() for t in axes.get_yticklabels()]
+    assert labels[-1] == "brake_position (η)"  # the largest on top
+    grey = [p for p in axes.patches if to_hex(p.get_facecolor()) == "#7f7f7f"]
+    assert len(grey) == 1 and grey[0].get_width() == pytest.approx(0.866, abs=1e-3)
+    # the scatter plots the metric against its most influential factor, one column per level
+    (_, compression) = scatter_figure(
+        table, content["sensitivity"], {}, content["factor_sensitivity"]
+    ).axes
+    assert [t.get_text() for t in compression.get_xticklabels()] == ["G", "P"]
+    assert compression.get_xlabel() == "brake_position"
+    offsets = compression.collections[0].get_offsets()
+    assert np.all(np.abs(offsets[:, 0] - np.round(offsets[:, 0])) <= 0.3)
