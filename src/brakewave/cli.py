@@ -33,6 +33,8 @@ from rich.markup import escape
 from rich.table import Table
 from typer.core import TyperGroup
 
+from brakewave.commands import output_path
+
 try:  # typer >= 0.24 vendors click; its errors derive from TyperException
     from typer import TyperException as _CliError
 except ImportError:  # pragma: no cover - older typer on top of click
@@ -429,7 +431,11 @@ def run(
     output: Annotated[
         Path | None,
         typer.Option(
-            "-o", "--output", help="Output directory.", show_default="brakewave-output/NAME"
+            "-o",
+            "--output",
+            help="Output directory.",
+            show_default="brakewave-output/NAME",
+            parser=output_path,
         ),
     ] = None,
     engine: EngineOption = None,
@@ -645,7 +651,7 @@ def compare(
     ],
     output: Annotated[
         Path,
-        typer.Option("-o", "--output", help="Output directory."),
+        typer.Option("-o", "--output", help="Output directory.", parser=output_path),
     ] = OUTPUT_ROOT / "comparison",
     engine: EngineOption = None,
     tolerance: ToleranceOption = None,

@@ -421,3 +421,35 @@ def test_figures_of_an_earlier_run_are_pointed_out(runner, tmp_path) -> None:
     assert outcome.exit_code == 0, outcome.output
     text = " ".join(outcome.stderr.split())  # (rich wraps at the terminal's width)
     assert "note: adhesion.png in" in text and "is from an earlier run" in text
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["run"],
+        ["compare", "coaches-10x30t", "coaches-10x50t"],
+        ["study", "STUDY"],
+        ["report", "DIR"],
+    ],
+)
+def test_an_empty_output_path_is_refused(runner, tmp_path, monkeypatch, args) -> None:
+    """``-o ""`` (an unset variable in ``-o "$OUT"``) wrote every file into the current
+    directory; the default directory, and ``-o .``, still work."""
+    monkeypatch.chdir(tmp_path)
+    Path("s.toml").write_text('base = "coaches-10x30t"\n')
+    Path("DIR").mkdir()
+    args = [{"STUDY": "s.toml"}.get(a, a) for a in args]
+    outcome = runner.invoke(app, [*args, "-o", ""])
+    assert outcome.exit_code == 2
+    message = " ".join(outcome.stderr.split())
+    assert "empty path; give a directory" in message and "Traceback" not in message
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["DIR", "s.toml"]
+
+
+def test_compare_without_an_output_option_writes_its_default_directory(
+    runner, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    outcome = runner.invoke(app, ["compare", "coaches-10x30t", "loco120-9x30t"])
+    assert outcome.exit_code == 0, outcome.output
+    assert (tmp_path / "brakewave-output" / "comparison" / "comparison.csv").is_file()

@@ -134,3 +134,17 @@ def test_the_peaks_couplings_are_whole_numbers_and_missing_without_a_load(tmp_pa
     assert str(table["max_tension_coupling"].dtype) == "Int64"
     assert table["max_tension_coupling"][0] == 7 and table["max_compression_coupling"][0] == 5
     assert pd.isna(table["max_compression_coupling"][1])
+
+
+def test_a_scheduler_that_cannot_be_reached_is_a_user_error(tmp_path) -> None:
+    """A wrong --scheduler address gave a traceback, and a timed-out connection was
+    reported as "cannot write" the output directory."""
+    path = tmp_path / "s.toml"
+    path.write_text(STUDY)
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--scheduler", "nowhere"])
+    message = " ".join(result.output.split())
+    assert result.exit_code == 2, result.output
+    assert "cannot connect to the Dask scheduler at 'nowhere'" in message
+    assert "tcp://host:8786" in message and "Traceback" not in message
+    assert not out.exists()

@@ -10,8 +10,24 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+from pathlib import Path
 
-__all__ = ["register_all"]
+import typer
+
+__all__ = ["output_path", "register_all"]
+
+
+def output_path(value: str | Path) -> Path:
+    """Parser of every ``-o``/``--output`` option: an empty path (an unset shell variable in
+    ``-o "$OUT"``) would write into the current directory, so it is refused (exit code 2).
+    A default (a :class:`~pathlib.Path`) passes through."""
+    if isinstance(value, Path):
+        return value
+    if not value.strip():
+        raise typer.BadParameter(
+            "empty path; give a directory (-o results), or -o . for the current one"
+        )
+    return Path(value)
 
 
 def register_all(app) -> None:

@@ -12,6 +12,8 @@ from typing import Annotated
 
 import typer
 
+from brakewave.commands import output_path
+
 __all__ = ["register"]
 
 
@@ -22,7 +24,13 @@ def report(
     ],
     output: Annotated[
         Path | None,
-        typer.Option("-o", "--output", help="Report file.", show_default="DIRECTORY/report.html"),
+        typer.Option(
+            "-o",
+            "--output",
+            help="Report file.",
+            show_default="DIRECTORY/report.html",
+            parser=output_path,
+        ),
     ] = None,
 ) -> None:
     """Write a self-contained HTML report of a run or a study from its output directory."""

@@ -12,6 +12,8 @@ from typing import Annotated
 
 import typer
 
+from brakewave.commands import output_path
+
 __all__ = ["register"]
 
 _OUTPUT_ROOT = Path("brakewave-output")
@@ -27,7 +29,11 @@ def study(
     output: Annotated[
         Path | None,
         typer.Option(
-            "-o", "--output", help="Output directory.", show_default="brakewave-output/NAME"
+            "-o",
+            "--output",
+            help="Output directory.",
+            show_default="brakewave-output/NAME",
+            parser=output_path,
         ),
     ] = None,
     workers: Annotated[
@@ -46,7 +52,7 @@ def study(
     """Run every variant of a study (resuming an interrupted one); table, summary, figures."""
     from brakewave.cli import RunFailure, UserError, _check_output, _safe_name, _write, stderr
     from brakewave.errors import ScenarioError
-    from brakewave.studies import ResumeError, count, load_study
+    from brakewave.studies import ResumeError, SchedulerError, count, load_study
 
     try:
         loaded = load_study(study_file)
@@ -57,7 +63,7 @@ def study(
     stderr.print(f"study {loaded.name}: {count(loaded):,} variants", markup=False)
     try:
         run = _run(loaded, directory, workers, scheduler, stderr)
-    except (ResumeError, ScenarioError) as error:
+    except (ResumeError, ScenarioError, SchedulerError) as error:
         raise UserError(str(error)) from error
     except OSError as error:
         raise RunFailure(f"cannot write {directory}: {error.strerror or error}") from error

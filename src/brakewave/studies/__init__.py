@@ -7,12 +7,19 @@
 """
 
 from brakewave.studies.analysis import render_analysis, summary
-from brakewave.studies.runner import ResumeError, StudyRun, run_study, write_tables
+from brakewave.studies.runner import (
+    ResumeError,
+    SchedulerError,
+    StudyRun,
+    run_study,
+    write_tables,
+)
 from brakewave.studies.spec import Study, load_study, parse_study
 from brakewave.studies.variants import count, variant
 
 __all__ = [
     "ResumeError",
+    "SchedulerError",
     "Study",
     "StudyRun",
     "count",

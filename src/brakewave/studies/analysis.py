@@ -16,9 +16,10 @@ metric's ranks over the factor's levels,
 (Pearson's correlation ratio; η² is the first-order sensitivity index V(E[Y|X])/V(Y) of the
 ranks, Saltelli et al. 2008, ch. 1, and (N − 1)·η² is the Kruskal–Wallis statistic H, Kruskal
 & Wallis, *J. Am. Stat. Assoc.* 47, 1952): 1 when the level alone decides the metric (it is
-the same for every variant of a level), 0 when every level has the same mean rank. η² is the largest squared correlation of the ranks
-with any function of the factor, so a factor with levels in an order has η ≥ |ρ|; both lie in
-[0, 1] and are drawn on one chart, η without a sign.
+the same for every variant of a level), 0 when every level has the same mean rank. η² is the
+largest squared correlation of the ranks with any function of the factor, so a factor with
+levels in an order has η ≥ |ρ|; both lie in [0, 1] and are drawn on one chart, η without a
+sign.
 
 Figures use :class:`matplotlib.figure.Figure` (no pyplot) and are returned as PNG bytes.
 """

@@ -49,6 +49,11 @@ class ResumeError(BrakewaveError, ValueError):
     """The output directory holds the results of another study."""
 
 
+class SchedulerError(BrakewaveError, RuntimeError):
+    """The Dask scheduler of ``scheduler=`` cannot be reached (a wrong address, or none
+    listening there)."""
+
+
 @dataclass(frozen=True)
 class StudyRun:
     """What :func:`run_study` did.
@@ -166,7 +171,14 @@ def _dask(study: Study, chunks, address: str) -> Iterator[tuple[int, pd.DataFram
     from distributed import Client
     from distributed import as_completed as dask_completed
 
-    with Client(address) as client:
+    try:
+        client = Client(address)
+    except (OSError, ValueError) as error:  # timed out, refused, or not an address
+        raise SchedulerError(
+            f"cannot connect to the Dask scheduler at {address!r}: {error} (an address such as "
+            "'tcp://host:8786' of a running scheduler)"
+        ) from error
+    with client:
         shared = client.scatter(study, broadcast=True)
         futures = [client.submit(compute_chunk, shared, a, b, pure=False) for a, b in chunks]
         firsts = {f.key: a for f, (a, _) in zip(futures, chunks, strict=True)}
