@@ -285,6 +285,7 @@ def _track_brakes(scenario: Scenario, veh: FloatArray) -> tuple[FloatArray, Floa
             veh[i, pm.V_MG_STARTS + k] = start
             veh[i, pm.V_MG_ENDS + k] = end
         veh[i, pm.V_MG_RELEASE] = brake.release_speed
+        veh[i, pm.V_MG_RISE] = brake.rise_time
         if mg is not None:
             veh[i, pm.V_MG_FORCE] = mg.magnet_count * mg.attraction_force
             _put_curve(
@@ -592,17 +593,16 @@ def _corners(veh, fill_t, fill_f, fill_n, adh=None) -> FloatArray:
 
 def _command_corners(veh, fill_t, fill_f, fill_n) -> FloatArray:
     """The corners the command gives the brake forces: the breakpoints of every filling
-    diagram, the instant each brake force starts, the instants the track brakes drop and
-    lift."""
+    diagram, the instant each brake force starts, the instants the track brakes drop, have
+    risen to their full force, and lift."""
     times = [veh[i, pm.V_START] + fill_t[i, : fill_n[i]] for i in range(veh.shape[0])]
     onset = brake_onset_times(veh, fill_t, fill_f, fill_n)
     rail = veh[:, pm.V_MG_FORCE] > 0.0
     w = pm.MG_WINDOWS
+    starts = veh[rail, pm.V_MG_STARTS : pm.V_MG_STARTS + w]
+    risen = starts + veh[rail, pm.V_MG_RISE][:, None]  # the end of the force's rise
     track = np.concatenate(
-        [
-            veh[rail, pm.V_MG_STARTS : pm.V_MG_STARTS + w].ravel(),
-            veh[rail, pm.V_MG_ENDS : pm.V_MG_ENDS + w].ravel(),
-        ]
+        [starts.ravel(), risen.ravel(), veh[rail, pm.V_MG_ENDS : pm.V_MG_ENDS + w].ravel()]
     )
     track = track[np.isfinite(track) & (track > 0.0)]
     return np.concatenate([*times, onset[np.isfinite(onset)], track])

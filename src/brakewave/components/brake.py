@@ -544,10 +544,11 @@ class TrackBrake(Component):
     """Magnetic track brake (Mg): magnets pressed on the rails, independent of wheel–rail
     adhesion (physics.md §2.3). Retarding force ``F = n_magnets · F_attraction · μ_Mg(v)``.
 
-    It acts with an emergency command only: lowered ``delay`` after the command reaches the
-    vehicle's distributor if the vehicle runs at or above ``activation_speed`` when the
-    emergency reaches it, and lifted when the vehicle slows below ``release_speed`` or a later
-    release command reaches it.
+    It acts with an emergency command only: lowered ``delay`` after the vehicle's distributor
+    starts (the wave's arrival plus the distributor's sensitivity delay) if the vehicle runs at
+    or above ``activation_speed`` when the emergency reaches it, its force rising linearly over
+    ``rise_time`` (0: at once), and lifted when the vehicle slows below ``release_speed`` or a
+    later release command reaches it.
     """
 
     magnet_count: int = Field(
@@ -569,7 +570,15 @@ class TrackBrake(Component):
         "to 0.25 at standstill (physics.md §2.3 [U], choice).",
     )
     delay: Time = Field(
-        1.0, ge=0.0, le=10.0, description="Lowering time after the command arrives [s]; choice."
+        1.0, ge=0.0, le=10.0, description="Lowering time after the distributor starts [s]; choice."
+    )
+    rise_time: Time = Field(
+        0.0,
+        ge=0.0,
+        le=10.0,
+        description="Time over which the force rises linearly to its full value once lowered "
+        "[s]; 0: at once (the magnets pull themselves onto the rail, physics.md §2.3 [C]; "
+        "choice).",
     )
     activation_speed: quantity("m/s") = Field(
         0.0,
@@ -590,9 +599,12 @@ class EddyCurrentBrake(Component):
     fairly flat at high speed.
 
     Like the track brake it acts with an emergency command: lowered ``delay`` after the
-    command reaches the vehicle's distributor if the vehicle then runs at or above
-    ``activation_speed``, and switched off below ``release_speed``, where the friction brakes
-    take over (ICE 3: 50 km/h, physics.md §2.3 [C]), or by a later release command.
+    vehicle's distributor starts (the wave's arrival plus its sensitivity delay) if the vehicle
+    then runs at or above ``activation_speed``, its force rising linearly to the curve over
+    ``rise_time`` (1 s) as the coils are excited, and switched off below ``release_speed``,
+    where
+    the friction brakes take over (ICE 3: 50 km/h, physics.md §2.3 [C]), or by a later release
+    command.
 
     Default curve, per vehicle with two braked bogies: 2 × the physics.md §2.3 values per
     bogie of the ICE 3 (about 200–220 kN at 300 km/h for four bogies, 35–40 kN at 50 km/h
@@ -612,7 +624,15 @@ class EddyCurrentBrake(Component):
         1.0,
         ge=0.0,
         le=10.0,
-        description="Lowering and excitation time after the command [s]; 1 s, choice.",
+        description="Lowering time after the distributor starts [s]; 1 s, choice.",
+    )
+    rise_time: Time = Field(
+        1.0,
+        ge=0.0,
+        le=10.0,
+        description="Time over which the force rises linearly to the curve once lowered, as the "
+        "coils' current builds up [s]; 1 s, choice (no source gives it; a step of 100 kN on a "
+        "30 t coach would shake the train far more than a real ECB does).",
     )
     activation_speed: quantity("m/s") = Field(
         0.0,

@@ -208,13 +208,20 @@ def rail_window(t, row, i, count_column, starts_column, ends_column):
 
 
 @kernel
-def track_brake_force(t, speed, start, end, force, release_speed, mu):
+def track_brake_force(t, speed, start, end, force, release_speed, mu, rise):
     """Retarding force of a magnetic track brake [N]: ``force`` = n_magnets · F_attraction
     times the shoe friction ``mu`` from ``start`` [s] until ``end`` [s] (the release of the
     brake; ∞ if none), while ``speed`` ≥ ``release_speed`` (physics.md §2.3; independent of
-    wheel–rail adhesion)."""
+    wheel–rail adhesion). Over the first ``rise`` [s] after ``start`` (0: none) the force
+    rises linearly from 0::
+
+        F = force · mu · min(1, (t − start) / rise)
+
+    An eddy-current brake is the same law with ``force`` = 1 and ``mu`` its force curve."""
     if force <= 0.0 or t < start or t >= end or speed < release_speed:
         return 0.0
+    if rise > 0.0 and t - start < rise:
+        return force * mu * ((t - start) / rise)
     return force * mu
 
 

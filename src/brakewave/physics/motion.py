@@ -109,7 +109,9 @@ V_WSP_CYCLE, V_WSP_LOW, V_WSP_DUMP, V_WSP_REAPPLY, V_WSP_SWITCH = range(
 )
 """WSP control: 1 dump-and-reapply cycles, 0 a lagged limit; η_low; the reciprocals of the
 dump, reapply and switch times [1/s] (brakewave.physics.adhesion)."""
-N_VEHICLE_PARAMS = V_WSP_SWITCH + 1
+V_MG_RISE = V_WSP_SWITCH + 1
+"""Rise time of the track or eddy-current brake's force once lowered [s] (0: at once)."""
+N_VEHICLE_PARAMS = V_MG_RISE + 1
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -254,7 +256,14 @@ def rhs_kernel(
             mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
             start, end = rail_window(t, veh, i, V_MG_WINDOWS, V_MG_STARTS, V_MG_ENDS)
             brake += track_brake_force(
-                t, speed, start, end, veh[i, V_MG_FORCE], veh[i, V_MG_RELEASE], mu
+                t,
+                speed,
+                start,
+                end,
+                veh[i, V_MG_FORCE],
+                veh[i, V_MG_RELEASE],
+                mu,
+                veh[i, V_MG_RISE],
             )
         brake_out[i] = brake
         if constant_grade:

@@ -262,7 +262,8 @@ def _rail_units(scenario: Scenario, simultaneous: bool, initial_speed: float):
         )
         kind = "track brake" if vehicle.track_brake is not None else "eddy-current brake"
         name = f"{i + 1}:{kind}"
-        pairs.append((RailBrakeUnit(mean, t_a, 0.0, name), TimeStepUnit(law, t_a, 0.0, 0.0)))
+        rise = brake.rise_time  # the simulator's linear rise once lowered
+        pairs.append((RailBrakeUnit(mean, t_a, rise, name), TimeStepUnit(law, t_a, rise, 0.0)))
     return pairs
 
 

@@ -96,3 +96,39 @@ def test_it_shortens_the_stop_and_the_run_balances(runs):
     plain, ecb = runs
     assert ecb.metrics.stopping_distance < 0.6 * plain.metrics.stopping_distance
     assert abs(ecb.metrics.energy["residual"]) < 1e-6
+
+
+def test_the_rail_brakes_force_rises_over_its_rise_time():
+    """The law: 0 before the brake is down, linear over ``rise`` [s], then full (0: at
+    once)."""
+    from brakewave.physics.brakes import track_brake_force
+
+    def force(t, rise):
+        return track_brake_force(t, 30.0, 2.0, np.inf, 1.0, 50 / 3.6, 80e3, rise)
+
+    assert force(1.99, 1.0) == 0.0
+    assert force(2.25, 1.0) == pytest.approx(20e3, rel=1e-12)
+    assert force(2.75, 1.0) == pytest.approx(60e3, rel=1e-12)
+    assert force(3.0, 1.0) == force(9.0, 1.0) == 80e3
+    assert force(2.0, 0.0) == 80e3  # no rise: at once
+    assert track_brake_force(2.5, 10.0, 2.0, np.inf, 1.0, 50 / 3.6, 80e3, 1.0) == 0.0  # slow
+
+
+def test_the_eddy_current_brake_builds_up_over_a_second(runs):
+    """The force used to step from 0 to the curve's 105 kN when the brake came down; on the
+    30 t coaches that shook the train to a peak compression of 359 kN and 9.6 m/s². The
+    coils' current now builds up over ``rise_time`` (1 s, a choice): the extra force over the
+    discs is the curve times the fraction risen, and the step ends where the rise does."""
+    plain, ecb = runs
+    p = assemble(ecb.scenario)
+    start = p.veh[0, pm.V_MG_STARTS]
+    assert_allclose(p.veh[:, pm.V_MG_RISE], 1.0)
+    assert set(p.veh[:, pm.V_MG_STARTS] + 1.0) <= set(p.corners)
+    curve = ecb.scenario.train.vehicles[0].eddy_current_brake
+    for k in np.flatnonzero((ecb.time > start + 0.05) & (ecb.time < start + 0.95))[::10]:
+        k0 = np.searchsorted(plain.time, ecb.time[k])
+        assert plain.time[k0] == pytest.approx(ecb.time[k], abs=1e-12)
+        extra = ecb.brake_force[k, 0] - plain.brake_force[k0, 0]  # the same disc pressure
+        full = np.interp(ecb.speed[k, 0], curve.speed, curve.force)
+        assert_allclose(extra, full * (ecb.time[k] - start), rtol=1e-9)
+    assert np.max(ecb.metrics.max_compression) < 250e3

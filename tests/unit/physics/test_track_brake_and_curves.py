@@ -45,10 +45,10 @@ def test_curve_validation():
 def test_track_brake_force_law():
     """F = n · F_attraction · μ(v) from its start until its end while v ≥ the release speed."""
     inf = float("inf")
-    assert track_brake_force(1.0, 10.0, 2.0, inf, 140e3, 0.0, 0.2) == 0.0  # not yet lowered
-    assert track_brake_force(3.0, 10.0, 2.0, inf, 140e3, 0.0, 0.2) == pytest.approx(28e3)
-    assert track_brake_force(3.0, 4.0, 2.0, inf, 140e3, 5.0, 0.2) == 0.0  # lifted below 5 m/s
-    assert track_brake_force(3.0, 10.0, 2.0, 3.0, 140e3, 0.0, 0.2) == 0.0  # released at 3 s
+    assert track_brake_force(1.0, 10.0, 2.0, inf, 140e3, 0.0, 0.2, 0.0) == 0.0  # not yet lowered
+    assert track_brake_force(3.0, 10.0, 2.0, inf, 140e3, 0.0, 0.2, 0.0) == pytest.approx(28e3)
+    assert track_brake_force(3.0, 4.0, 2.0, inf, 140e3, 5.0, 0.2, 0.0) == 0.0  # lifted below 5 m/s
+    assert track_brake_force(3.0, 10.0, 2.0, 3.0, 140e3, 0.0, 0.2, 0.0) == 0.0  # released at 3 s
 
 
 def _mg_scenario(**track):
