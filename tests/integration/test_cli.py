@@ -453,3 +453,27 @@ def test_compare_without_an_output_option_writes_its_default_directory(
     outcome = runner.invoke(app, ["compare", "coaches-10x30t", "loco120-9x30t"])
     assert outcome.exit_code == 0, outcome.output
     assert (tmp_path / "brakewave-output" / "comparison" / "comparison.csv").is_file()
+
+
+def test_a_brake_that_needs_more_adhesion_than_a_wet_rail_is_pointed_out(runner) -> None:
+    """The K-block coaches brake at up to 3 m/s² and the empty freight wagons at 2.8 m/s²
+    (adhesion 0.34 and 0.40) with nothing to limit them, and the run said nothing: their stops
+    looked as good as the rail could give. The founding case (0.15) and a WSP case (limited
+    to its adhesion) get no note."""
+    outcome = runner.invoke(app, ["run", "coaches-10x40t-block-K", "-o", "k"])
+    assert outcome.exit_code == 0, outcome.output
+    summary = json.loads(Path("k", "summary.json").read_text())
+    message = " ".join(outcome.stderr.split())
+    assert (
+        "the friction brakes of vehicles 1–10 need up to "
+        f"{summary['max_adhesion_used']:.2f} of wheel–rail adhesion, more than a wet rail"
+    ) in message
+    assert summary["max_adhesion_used"] > 0.3
+    outcome = runner.invoke(app, ["run", "freight-loco-15-wagons-mixed-load", "-o", "f"])
+    used = json.loads(Path("f", "summary.json").read_text())["max_adhesion_used_per_vehicle"]
+    high = [k + 1 for k, a in enumerate(used) if a > 0.2]
+    assert high == [2, 3, 4, 5, 6]  # the empty wagons
+    assert "of vehicles 2–6 need up to" in " ".join(outcome.stderr.split())
+    for case in ("coaches-10x30t", "coaches-10x30t-wsp"):
+        outcome = runner.invoke(app, ["run", case, "-o", case])
+        assert outcome.exit_code == 0 and "adhesion, more than" not in outcome.stderr
