@@ -134,6 +134,16 @@ def test_the_peaks_couplings_are_whole_numbers_and_missing_without_a_load(tmp_pa
     assert str(table["max_tension_coupling"].dtype) == "Int64"
     assert table["max_tension_coupling"][0] == 7 and table["max_compression_coupling"][0] == 5
     assert pd.isna(table["max_compression_coupling"][1])
+    # the peaks' times, as the run of the same scenario reports them (within a step: a
+    # sample of the run's finer output may fall nearer the maximum)
+    import pytest
+
+    import brakewave as bw
+
+    run = bw.simulate(bw.load_scenario("coaches-10x30t")).summary()
+    assert table["max_tension_time"][0] == pytest.approx(run["max_tension_time"], abs=0.02)
+    assert table["max_compression_time"][0] == pytest.approx(run["max_compression_time"], abs=0.02)
+    assert pd.isna(table["max_compression_time"][1])  # no load, no time
 
 
 def test_a_scheduler_that_cannot_be_reached_is_a_user_error(tmp_path) -> None:

@@ -30,8 +30,10 @@ METRICS: dict[str, str | None] = {
     "stopping_time": "s",
     "max_compression": "N",
     "max_compression_coupling": None,
+    "max_compression_time": "s",
     "max_tension": "N",
     "max_tension_coupling": None,
+    "max_tension_time": "s",
     "max_deceleration": "m/s^2",
     "max_jerk": "m/s^3",
 }
@@ -99,26 +101,42 @@ def evaluate(scenario: Scenario) -> dict[str, Any]:
         "max_deceleration": float(np.max(metrics.max_deceleration)),
         "max_jerk": max_jerk(raw.t, acceleration, raw.stuck, raw.y[:, problem.n : 2 * problem.n]),
     }
-    return row | _peaks(metrics.max_compression, metrics.max_tension)
+    return row | _peaks(
+        metrics.max_compression,
+        metrics.max_tension,
+        metrics.max_compression_time,
+        metrics.max_tension_time,
+    )
 
 
 _NONE = 1e-6
 """[N] A peak up to this is rounding (an EP train braking at once: 3e-15 N), not a load."""
 
 
-def _peaks(compression: np.ndarray, tension: np.ndarray) -> dict[str, Any]:
-    """Train peaks of compression and tension [N] and their couplings (NaN for one vehicle,
-    and for a peak of at most 1 µN, rounding: no coupling was loaded that way)."""
+def _peaks(
+    compression: np.ndarray,
+    tension: np.ndarray,
+    compression_time: np.ndarray,
+    tension_time: np.ndarray,
+) -> dict[str, Any]:
+    """Train peaks of compression and tension [N], their couplings and times [s] (NaN for one
+    vehicle, and the coupling and time for a peak of at most 1 µN, rounding: no coupling was
+    loaded that way)."""
+    nan = float("nan")
     if compression.size == 0:
-        nan = float("nan")
         return dict.fromkeys(
-            ("max_compression", "max_compression_coupling", "max_tension", "max_tension_coupling"),
+            (f"max_{side}{what}" for side in ("compression", "tension")
+             for what in ("", "_coupling", "_time")),
             nan,
-        )
-    jc, jt = int(np.argmax(compression)), int(np.argmax(tension))
-    return {
-        "max_compression": float(compression[jc]),
-        "max_compression_coupling": float(jc + 1) if compression[jc] > _NONE else float("nan"),
-        "max_tension": float(tension[jt]),
-        "max_tension_coupling": float(jt + 1) if tension[jt] > _NONE else float("nan"),
-    }
+        )  # fmt: skip
+    row: dict[str, Any] = {}
+    for side, peaks, times in (
+        ("compression", compression, compression_time),
+        ("tension", tension, tension_time),
+    ):
+        j = int(np.argmax(peaks))
+        loaded = peaks[j] > _NONE
+        row[f"max_{side}"] = float(peaks[j])
+        row[f"max_{side}_coupling"] = float(j + 1) if loaded else nan
+        row[f"max_{side}_time"] = float(times[j]) if loaded else nan
+    return row
