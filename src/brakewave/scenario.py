@@ -46,8 +46,11 @@ class CommandStep(Component):
                 f"the 'service' step at {self.time:g} s needs its brake-pipe 'reduction' "
                 "(valid: 0 … 5 bar; 0.4–1.5 bar is usual, physics.md §1.1; 1.5 bar = full service)"
             )
+        # by value, not by presence: a saved scenario (provenance, a study's variants) holds
+        # every field with its default, which must read back
         unused = {"emergency": ("reduction", "rate"), "release": ("rate",)}
-        extra = [name for name in unused.get(self.action, ()) if name in given]
+        idle = {"reduction": 0.0, "rate": None}
+        extra = [name for name in unused.get(self.action, ()) if getattr(self, name) != idle[name]]
         if extra:
             raise ValueError(
                 f"the '{self.action}' step at {self.time:g} s does not use "

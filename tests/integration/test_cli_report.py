@@ -105,3 +105,14 @@ def test_a_damaged_table_is_a_user_error(run_dir, tmp_path, damaged) -> None:
     text = " ".join(result.output.split())  # (rich wraps at the terminal's width)
     assert "unreadable results table" in text and "Traceback" not in text
     assert not (copy / "report.html").exists()
+
+
+@pytest.mark.parametrize("case", ["coaches-10x30t-service", "coaches-10x30t-wsp-track"])
+def test_report_of_a_run_with_a_schedule_or_a_track_field(tmp_path, case) -> None:
+    """The saved scenario of these runs was refused on reading back ("no valid scenario in
+    provenance"), so their directories could not be reported."""
+    out = tmp_path / "run"
+    assert CliRunner().invoke(app, ["run", case, "-o", str(out)]).exit_code == 0
+    result = CliRunner().invoke(app, ["report", str(out)])
+    assert result.exit_code == 0, result.output
+    assert (out / "report.html").is_file()

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pydantic
 import pytest
 
+import brakewave as bw
 from brakewave.components import (
     Coupling,
     CouplingSide,
@@ -249,3 +250,28 @@ def test_release_times_reach_the_sources_point_inside_its_range(position, low, h
     release = Distributor(brake_position=position, max_pressure=3.8e5).release_time
     assert low <= release <= high
     assert low <= release * (3.8 - 0.4) / 3.8 <= high
+
+
+@pytest.mark.parametrize("case", [name for name, _ in bw.list_cases()])
+def test_every_packaged_case_reads_back_from_its_saved_form(case) -> None:
+    """A saved scenario holds every field with its default: the schedule's release steps
+    with rate None and the emergency's reduction 0, the track's default correlation time
+    beside its correlation distance. Those read back as "given" and were refused, so
+    `brakewave report DIR` failed on `coaches-10x30t-service` and `coaches-10x30t-wsp-track`,
+    and no study could be based on them."""
+    scenario = bw.load_scenario(case)
+    again = Scenario.model_validate(scenario.model_dump(mode="json"))
+    assert again == scenario
+
+
+def test_what_a_step_or_a_track_cannot_use_is_still_refused() -> None:
+    from brakewave.components.adhesion import Adhesion
+    from brakewave.scenario import CommandStep
+
+    with pytest.raises(ValueError, match="does not use 'rate'"):
+        CommandStep(time=10, action="release", rate=1e4)
+    with pytest.raises(ValueError, match="does not use 'reduction'"):
+        CommandStep(time=0, action="emergency", reduction=1e5)
+    with pytest.raises(ValueError, match="not both"):
+        Adhesion(correlation_time=2.0, correlation_distance=50.0)
+    CommandStep(time=0, action="emergency", reduction=0.0, rate=None)  # the saved form

@@ -92,7 +92,10 @@ class Adhesion(Component):
 
     @model_validator(mode="after")
     def _one_correlation(self) -> Adhesion:
-        if self.correlation_distance is not None and "correlation_time" in self.model_fields_set:
+        default = type(self).model_fields["correlation_time"].default
+        # a saved track (provenance, a study's variants) holds the default time beside the
+        # distance, which must read back; a time of its own next to a distance is an error
+        if self.correlation_distance is not None and self.correlation_time != default:
             raise ValueError(
                 "give either correlation_time (a fluctuation per vehicle in time) or "
                 "correlation_distance (a fluctuation along the track), not both"
