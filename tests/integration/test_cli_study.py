@@ -6,8 +6,10 @@ import json
 from pathlib import Path
 
 import pandas as pd
+import pytest
 from typer.testing import CliRunner
 
+import brakewave as bw
 from brakewave.cli import app
 
 STUDY = """
@@ -136,10 +138,6 @@ def test_the_peaks_couplings_are_whole_numbers_and_missing_without_a_load(tmp_pa
     assert pd.isna(table["max_compression_coupling"][1])
     # the peaks' times, as the run of the same scenario reports them (within a step: a
     # sample of the run's finer output may fall nearer the maximum)
-    import pytest
-
-    import brakewave as bw
-
     run = bw.simulate(bw.load_scenario("coaches-10x30t")).summary()
     assert table["max_tension_time"][0] == pytest.approx(run["max_tension_time"], abs=0.02)
     assert table["max_compression_time"][0] == pytest.approx(run["max_compression_time"], abs=0.02)
@@ -158,3 +156,50 @@ def test_a_scheduler_that_cannot_be_reached_is_a_user_error(tmp_path) -> None:
     assert "cannot connect to the Dask scheduler at 'nowhere'" in message
     assert "tcp://host:8786" in message and "Traceback" not in message
     assert not out.exists()
+
+
+def test_a_draw_out_of_range_is_found_before_anything_runs(tmp_path) -> None:
+    """Variant 10 of 40 drew a pad friction above 1: study.json and three finished chunks
+    stayed behind ("nothing written", said the docs), and the corrected study was refused
+    as another study in that directory. The extreme draws are now checked first."""
+    from brakewave.studies import load_study
+    from brakewave.studies.variants import check_draws
+
+    path, out = tmp_path / "unbounded.toml", tmp_path / "out"
+    path.write_text(
+        'base = "coaches-10x30t"\nseed = 3\nsamples = 40\nchunk_size = 4\n[[random]]\n'
+        'field = "train.vehicles[*].brake.pad_friction"\ndistribution = "normal"\n'
+        "mean = 0.9\nstd = 0.2\nper_item = true\n"
+    )
+    with pytest.raises(bw.ScenarioError, match="drew an invalid"):
+        check_draws(load_study(path))
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(out), "--workers", "1"])
+    assert result.exit_code == 2 and "truncate the distribution" in " ".join(result.output.split())
+    assert not out.exists()
+
+
+def test_an_invalid_combination_of_draws_leaves_nothing_behind(tmp_path) -> None:
+    """Two drawn fields that must keep an order (first phase shorter than the filling time)
+    can fail between their extremes: found at variant 3, after three finished chunks, which
+    are removed with the manifest; the corrected study then runs in the same directory."""
+    from brakewave.studies import load_study
+    from brakewave.studies.variants import check_draws
+
+    path, out = tmp_path / "cross.toml", tmp_path / "out"
+    text = (
+        'base = "coaches-10x30t"\nseed = 5\nsamples = 6\nchunk_size = 1\n[[random]]\n'
+        'field = "train.vehicles[*].distributor.first_phase_time"\ndistribution = "uniform"\n'
+        'low = "1 s"\nhigh = "3 s"\nper_item = false\n[[random]]\n'
+        'field = "train.vehicles[*].distributor.filling_time"\ndistribution = "uniform"\n'
+        'low = "2 s"\nhigh = "4 s"\nper_item = false\n'
+    )
+    path.write_text(text)
+    check_draws(load_study(path))  # the extremes are valid: the failure comes later
+    args = ["study", str(path), "-o", str(out), "--workers", "1"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 2 and "variant 3 (sample 3)" in " ".join(result.output.split())
+    assert not out.exists()
+    path.write_text(text.replace('low = "2 s"', 'low = "3.1 s"').replace('"4 s"', '"5 s"'))
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert len(pd.read_parquet(out / "results.parquet")) == 6

@@ -29,11 +29,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from brakewave.errors import BrakewaveError
+from brakewave.errors import BrakewaveError, ScenarioError
 from brakewave.io.results_files import atomic_write, atomic_write_bytes
 from brakewave.studies.evaluate import evaluate
 from brakewave.studies.spec import Study
-from brakewave.studies.variants import count, variant
+from brakewave.studies.variants import check_draws, count, variant
 
 __all__ = ["ResumeError", "StudyRun", "chunk_ranges", "compute_chunk", "run_study"]
 
@@ -222,6 +222,8 @@ def run_study(
     directory = Path(directory)
     existed = directory.exists()
     new = not (directory / "study.json").exists()
+    if new:
+        check_draws(study)  # an invalid draw found before anything is written
     prepare_directory(study, directory)
     todo = missing_chunks(study, directory)
     total = count(study)
@@ -236,24 +238,31 @@ def run_study(
                 done += sizes[first] - first
                 if progress is not None:
                     progress(done, total)
-    except BaseException:
-        if new:  # nothing of this study kept: the corrected study may use the directory
-            _remove_empty_start(directory, existed)
+    except ScenarioError:  # an invalid draw: this study cannot be finished as written
+        if new:  # nothing of it kept, so that the corrected study may use the directory
+            _remove_start(directory, existed, finished=True)
+        raise
+    except BaseException:  # interrupted, or a worker lost: finished chunks kept to resume
+        if new:
+            _remove_start(directory, existed, finished=False)
         raise
     table = assemble_table(directory)
     return StudyRun(table, directory, len(todo), len(chunk_ranges(study)) - len(todo))
 
 
-def _remove_empty_start(directory: Path, existed: bool) -> None:
-    """Undo :func:`prepare_directory` of a study that failed before any chunk was finished
-    (a drawn value out of range in the first chunk): its manifest, the empty chunk folder,
-    and the directory if this run created it."""
+def _remove_start(directory: Path, existed: bool, *, finished: bool) -> None:
+    """Undo :func:`prepare_directory` of a new study that failed: its manifest, the chunk
+    folder, and the directory if this run created it. Finished chunks are removed only with
+    ``finished`` (a drawn value out of range: the study must change, and its chunks would
+    belong to another study); otherwise they are kept for a resume, and with them the
+    manifest."""
     chunks = directory / _CHUNK_DIR
-    if any(chunks.glob("chunk-*.parquet")):
-        return  # finished work: kept for a resume
+    done = sorted(chunks.glob("chunk-*.parquet"))
+    if done and not finished:
+        return
+    for path in (*done, *chunks.glob(".chunk-*.tmp")):
+        path.unlink(missing_ok=True)
     (directory / "study.json").unlink(missing_ok=True)
-    for stray in chunks.glob(".chunk-*.tmp"):
-        stray.unlink(missing_ok=True)
     with contextlib.suppress(OSError):
         chunks.rmdir()
         if not existed:

@@ -175,6 +175,40 @@ def variant(study: Study, k: int) -> tuple[dict[str, Any], Scenario]:
     return columns | drawn_columns, scenario
 
 
+def check_draws(study: Study) -> None:
+    """Validate, before anything runs, the variants that hold each ``[[random]]`` table's
+    smallest and largest draw, per composition (at the first grid point): a draw outside its
+    field's range is found at once, not after the chunks before it have been computed.
+    Draws are cheap; only those extreme variants are validated. (A constraint between two
+    drawn fields can still fail between the extremes: :func:`variant` checks every variant.)
+
+    Raises
+    ------
+    ScenarioError
+        As :func:`variant`, for the first extreme variant that is invalid.
+    """
+    if not study.random:
+        return
+    per_composition = _grid_size(study) * study.samples
+    for c, composition in enumerate(study.compositions):
+        extremes: dict[int, tuple[float, int, float, int]] = {}  # table: (min, s, max, s)
+        for sample in range(study.samples):
+            _, columns, sources = _draws(study, sample, composition.scenario)
+            for column, table in sources.items():
+                value = columns.get(column)
+                if not isinstance(value, int | float) or isinstance(value, bool):
+                    continue  # a choice of names: validated with the study
+                low, s_low, high, s_high = extremes.get(table, (value, sample, value, sample))
+                if value < low:
+                    low, s_low = value, sample
+                if value > high:
+                    high, s_high = value, sample
+                extremes[table] = (low, s_low, high, s_high)
+        samples = sorted({s for _, s_low, _, s_high in extremes.values() for s in (s_low, s_high)})
+        for sample in samples:
+            variant(study, c * per_composition + sample)
+
+
 def _draw_error(
     exc: ScenarioError, study: Study, k: int, sample: int, sources: Mapping[str, int]
 ) -> ScenarioError:
