@@ -275,3 +275,30 @@ def test_what_a_step_or_a_track_cannot_use_is_still_refused() -> None:
     with pytest.raises(ValueError, match="not both"):
         Adhesion(correlation_time=2.0, correlation_distance=50.0)
     CommandStep(time=0, action="emergency", reduction=0.0, rate=None)  # the saved form
+
+
+def test_friction_curves_take_percentages_like_every_fraction() -> None:
+    """``friction = ["38 %", 0.3]`` was refused ("unable to parse string as a number")
+    where a scalar ``pad_friction = "35 %"`` and a filling table's fractions took it."""
+    from brakewave.components.brake import FrictionCurve
+    from brakewave.io import parse_scenario
+
+    curve = FrictionCurve(speed=["0 km/h", "100 km/h"], friction=["38 %", 0.3])
+    assert curve.friction == pytest.approx([0.38, 0.3])
+    text = """
+name = "x"
+initial_speed = "100 km/h"
+[vehicles.c]
+extends = "coach-26m-disc-mg"
+[vehicles.c.track_brake.friction]
+speed = ["0 km/h", "100 km/h"]
+friction = ["25 %", "100 permille"]
+[[train]]
+vehicle = "c"
+count = 2
+"""
+    brake = parse_scenario(text, file="x.toml").train.vehicles[0].track_brake
+    assert brake.friction.friction == pytest.approx([0.25, 0.1])
+    with pytest.raises(bw.ScenarioError, match="friction") as info:
+        parse_scenario(text.replace('"25 %"', '"25 kg"'), file="x.toml")
+    assert "x.toml" in str(info.value) and "35 %" in str(info.value)

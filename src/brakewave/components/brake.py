@@ -309,6 +309,7 @@ class FrictionCurve(Component):
     def _units(cls, data: object) -> object:
         if isinstance(data, dict):
             data = _list_in_si(data, "speed", "m/s", "100 km/h")
+            data = _list_in_si(data, "friction", "", "35 %")
         return data
 
     @model_validator(mode="after")
