@@ -11,10 +11,18 @@ from brakewave.components.base import Component
 __all__ = ["Train"]
 
 
+MAX_VEHICLES = 1000
+"""The most vehicles a train may have: the longest trains run have about 700 (a 7.3 km ore
+train of 682 wagons, 2001); beyond that a count is taken for a slip (``count = 20000`` for 20)
+rather than run for minutes or exhaust the memory."""
+
+
 class Train(Component):
     """An ordered composition. ``couplings[j]`` joins ``vehicles[j]`` and ``vehicles[j + 1]``."""
 
-    vehicles: tuple[Vehicle, ...] = Field(..., min_length=1, description="Front to rear.")
+    vehicles: tuple[Vehicle, ...] = Field(
+        ..., min_length=1, max_length=MAX_VEHICLES, description="Front to rear (1 … 1000)."
+    )
 
     def composition(self) -> str:
         """The vehicles front to rear, runs of one type counted: ``"loco-6axle-120t-disc +

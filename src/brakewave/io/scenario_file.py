@@ -99,7 +99,8 @@ Top-level keys
     A vehicle type: a ``[vehicles.NAME]`` table of this file or a library vehicle
     (:func:`brakewave.io.list_vehicles`); a local table shadows a library entry of that name.
 ``count`` : int, optional
-    Number of consecutive vehicles of this entry, at least 1; default 1.
+    Number of consecutive vehicles of this entry, 1 … 1000 (``MAX_VEHICLES`` in the whole
+    train); default 1.
 ``mass``, ``load`` : quantity, optional
     Override the type's vehicle mass and payload [kg] for this entry.
 ``coupling`` : str, optional
@@ -161,7 +162,7 @@ from brakewave.io.library import (
     vehicle_library,
 )
 from brakewave.scenario import Scenario
-from brakewave.train import Train
+from brakewave.train import MAX_VEHICLES, Train
 
 __all__ = [
     "load_scenario",
@@ -372,6 +373,16 @@ def _build_train(
         vehicle = _entry_vehicle(entry, vehicles, origin)
         coupling = _entry_coupling(entry, vehicle, vehicles, couplings, origin)
         count = _count(entry, origin)
+        if len(composition) + count > MAX_VEHICLES:
+            raise ScenarioError(
+                f"the train would have {len(composition) + count} vehicles, more than "
+                f"{MAX_VEHICLES}",
+                file=origin.file,
+                field=origin.field(["count"]),
+                value=count,
+                valid=f"1 … {MAX_VEHICLES - len(composition)} (at most {MAX_VEHICLES} vehicles "
+                "in the train)",
+            )
         composition += [vehicle] * count
         behind += [coupling] * count
     return Train(vehicles=tuple(composition), couplings=tuple(behind[:-1]))
@@ -411,13 +422,13 @@ def _count(entry: dict[str, Any], origin: Origin) -> int:
     if "count" not in entry:
         return 1
     count = entry["count"]
-    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_VEHICLES:
         raise ScenarioError(
             "invalid vehicle count",
             file=origin.file,
             field=origin.field(["count"]),
             value=count,
-            valid="an integer ≥ 1",
+            valid=f"an integer, 1 … {MAX_VEHICLES}",
         )
     return count
 

@@ -495,3 +495,17 @@ def test_a_constant_gradient_beside_a_profile_is_refused() -> None:
     assert info.value.field == "track.gradient" and "replaces it" in str(info.value)
     fine = text.replace('gradient = "10 permille"\n', "")
     assert parse_scenario(fine, file="s.toml").track.profile is not None
+
+
+def test_a_count_beyond_any_real_train_is_an_error(load: Load) -> None:
+    """``count = 20000`` (a slip for 20) ran for minutes, and 1e8 ended in a MemoryError
+    traceback; a train of more than 1000 vehicles is now an error naming the entry."""
+    error = error_of(load, MINIMAL.replace("count = 3", "count = 20000"))
+    assert error.field == "train[1].count" and error.value == 20000
+    assert error.valid == "an integer, 1 … 1000"
+    two = MINIMAL.replace("count = 3", "count = 600") + (
+        '[[train]]\nvehicle = "coach-26m-disc"\ncount = 600\n'
+    )
+    error = error_of(load, two)
+    assert error.field == "train[2].count" and "1 … 400" in error.valid
+    assert load(MINIMAL.replace("count = 3", "count = 1000")).train.n_vehicles == 1000
