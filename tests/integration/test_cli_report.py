@@ -116,3 +116,18 @@ def test_report_of_a_run_with_a_schedule_or_a_track_field(tmp_path, case) -> Non
     result = CliRunner().invoke(app, ["report", str(out)])
     assert result.exit_code == 0, result.output
     assert (out / "report.html").is_file()
+
+
+def test_a_run_in_which_no_brake_acted_is_reported_without_a_warning(tmp_path) -> None:
+    """``RuntimeWarning: All-NaN slice encountered`` was printed for the phase markers of a
+    run whose brakes never acted (a pipe drop below the insensitivity limit)."""
+    import warnings
+
+    out = tmp_path / "run"
+    case = "coaches-10x30t-service-insensitive"
+    assert CliRunner().invoke(app, ["run", case, "-o", str(out)]).exit_code == 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        result = CliRunner().invoke(app, ["report", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "Warning" not in result.output

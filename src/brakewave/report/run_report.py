@@ -63,11 +63,19 @@ def phase_markers(data: RunData) -> list[Marker]:
     stop = s.get("stopping_time")
     return [
         Marker(command, "①"),
-        Marker(float(np.nanmax(data.first_phase_end_time)), "②"),
-        Marker(float(np.nanmax(data.brake_effective_time)), "③"),
+        Marker(_latest(data.first_phase_end_time), "②"),
+        Marker(_latest(data.brake_effective_time), "③"),
         Marker(_float(s.get("all_forces_equal_time")), "④"),
         Marker(command + stop if stop is not None else float("nan"), "⑤"),
     ]
+
+
+def _latest(times: np.ndarray) -> float:
+    """The latest of ``times`` [s]; NaN when none is known (no brake acted: a drop below the
+    distributor's insensitivity), without numpy's all-NaN warning."""
+    known = np.asarray(times, dtype=float)
+    known = known[np.isfinite(known)]
+    return float(np.max(known)) if known.size else float("nan")
 
 
 #: What each phase marker stands for.
