@@ -8,7 +8,15 @@ from typing import Any, Literal
 from pydantic import Field, model_validator
 
 from brakewave.components import Track
-from brakewave.components.base import Component, FieldError, Pressure, Speed, Time, quantity
+from brakewave.components.base import (
+    INTERNAL,
+    Component,
+    FieldError,
+    Pressure,
+    Speed,
+    Time,
+    quantity,
+)
 from brakewave.train import Train
 
 __all__ = ["BrakeCommand", "CommandStep", "Scenario", "SolverSettings"]
@@ -201,7 +209,9 @@ class Scenario(Component):
     )
     solver: SolverSettings = Field(default_factory=SolverSettings)
     seed: int = Field(0, ge=0, strict=True, description="Seed of every random draw [-].")
-    source_file: str | None = Field(None, description="File the scenario was read from.")
+    source_file: str | None = Field(
+        None, description="File the scenario was read from.", json_schema_extra=INTERNAL
+    )
 
     def __repr__(self) -> str:
         """One line: name, composition, speed, command and solver (the fields hold the

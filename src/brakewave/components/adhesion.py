@@ -15,7 +15,13 @@ from __future__ import annotations
 from itertools import pairwise
 from typing import Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import (
+    Field,
+    SerializerFunctionWrapHandler,
+    field_validator,
+    model_serializer,
+    model_validator,
+)
 
 from brakewave.components.base import Component, FieldError, Fraction, Length, Time
 
@@ -92,15 +98,22 @@ class Adhesion(Component):
 
     @model_validator(mode="after")
     def _one_correlation(self) -> Adhesion:
-        default = type(self).model_fields["correlation_time"].default
-        # a saved track (provenance, a study's variants) holds the default time beside the
-        # distance, which must read back; a time of its own next to a distance is an error
-        if self.correlation_distance is not None and self.correlation_time != default:
+        if self.correlation_distance is not None and "correlation_time" in self.model_fields_set:
             raise ValueError(
                 "give either correlation_time (a fluctuation per vehicle in time) or "
                 "correlation_distance (a fluctuation along the track), not both"
             )
         return self
+
+    @model_serializer(mode="wrap")
+    def _saved(self, handler: SerializerFunctionWrapHandler) -> dict:
+        """The saved form (provenance, a study's variants) leaves out the correlation time
+        beside a correlation distance: it does not apply, and read back it would count as
+        given next to the distance (an error)."""
+        data = handler(self)
+        if self.correlation_distance is not None:
+            data.pop("correlation_time", None)
+        return data
 
 
 class WheelSlideProtection(Component):

@@ -35,6 +35,7 @@ __all__ = [
     "Speed",
     "Stiffness",
     "Time",
+    "public_fields",
     "quantity",
     "show",
 ]
@@ -71,6 +72,21 @@ Pressure = quantity("Pa")
 Stiffness = quantity("N/m")
 Damping = quantity("N*s/m")
 Fraction = quantity("")
+
+
+INTERNAL = {"internal": True}
+"""``json_schema_extra`` of a field the package sets itself (a scenario's ``source_file``):
+it is left out of the keys offered to a user (:func:`public_fields`)."""
+
+
+def public_fields(model: Any) -> list[str]:
+    """The fields of the pydantic ``model`` a user may set, in order: all but those marked
+    :data:`INTERNAL`."""
+    return [
+        name
+        for name, info in model.model_fields.items()
+        if not (isinstance(info.json_schema_extra, dict) and info.json_schema_extra.get("internal"))
+    ]
 
 
 class FieldError(ValueError):

@@ -531,8 +531,18 @@ class BlockBrake(_CylinderAndRigging):
 
     @model_validator(mode="after")
     def _check(self) -> BlockBrake:
-        if (self.material == "custom") != (self.friction is not None):
-            raise ValueError("give `friction` exactly when material = 'custom'")
+        if self.material == "custom" and self.friction is None:
+            raise FieldError(
+                "material = 'custom' needs its friction law",
+                key="friction",
+                valid="a [brake.friction] table of the Karwatzki parameters k1 … k5",
+            )
+        if self.material != "custom" and self.friction is not None:
+            raise FieldError(
+                f"friction is the law of material = 'custom', not of {self.material!r}",
+                key="friction",
+                valid="material = 'custom' with it, or no friction table",
+            )
         return self
 
     @property

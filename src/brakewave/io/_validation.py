@@ -25,7 +25,7 @@ import annotated_types as at
 from pydantic import BaseModel, ValidationError
 from pydantic.fields import FieldInfo
 
-from brakewave.components.base import FieldError
+from brakewave.components.base import FieldError, public_fields
 from brakewave.errors import ScenarioError
 from brakewave.units import QuantityType, si_unit_label
 
@@ -134,7 +134,7 @@ def validate(
         errors = exc.errors()
         # An unknown key is most often a misspelt one, whose absence gives the other errors.
         error = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
-        top_keys = [k for k in model.model_fields if k not in reserved] + list(extra_keys)
+        top_keys = [k for k in public_fields(model) if k not in reserved] + list(extra_keys)
         raise _translate(model, data, error, origin, origins or {}, top_keys) from None
 
 
@@ -159,7 +159,7 @@ def _translate(
     value = None if raw is _MISSING or isinstance(raw, dict) else raw
     kind = error["type"]
     if kind == "extra_forbidden":
-        allowed = list(parent.model_fields) if parent is not None else []
+        allowed = public_fields(parent) if parent is not None else []
         if len(parts) == 1:
             allowed = list(top_keys)
         key = parts[-1]
@@ -169,6 +169,8 @@ def _translate(
         message, valid = "missing required key", _describe(info)
     elif kind in _RANGE_ERRORS:
         message, valid = "value out of range", _describe(info) or _ctx_range(error, info)
+    elif kind in ("too_short", "too_long"):
+        message, valid = _length_hint(error, info)
     elif kind == "list_type" and info is not None:
         message, valid = _list_hint(info, where.field(parts), raw)
     elif kind in _TABLE_ERRORS and info is not None:
@@ -234,7 +236,7 @@ def _table_hint(info: FieldInfo, field: str, parts: Path) -> tuple[str, str | No
     if tags:
         keys = f"{info.discriminator} = one of {tags} and that kind's keys"
     else:
-        keys = "the keys " + ", ".join(repr(k) for k in models[0].model_fields)
+        keys = "the keys " + ", ".join(repr(k) for k in public_fields(models[0]))
     valid = f"a table {header} with {keys}"
     if _allows_none(info.annotation) and not isinstance(parts[-1], int):
         valid += f", or 'none' for no {parts[-1]}"
@@ -344,6 +346,26 @@ def _lookup(data: Any, parts: Path) -> Any:
             return _MISSING
         data = data[part]
     return data
+
+
+def _length_hint(error: Mapping[str, Any], info: FieldInfo | None) -> tuple[str, str]:
+    """Message and valid range of a list with too few or too many items."""
+    metadata = info.metadata if info is not None else ()
+    low = next((m.min_length for m in metadata if getattr(m, "min_length", None)), None)
+    high = next((m.max_length for m in metadata if getattr(m, "max_length", None)), None)
+    actual = error.get("ctx", {}).get("actual_length")
+    if error["type"] == "too_short":
+        message = f"too few items ({actual}), at least {low}"
+    else:
+        message = f"too many items ({actual}), at most {high}"
+    if low is not None and high is not None:
+        count = f"{low} … {high} items"
+    elif low is not None:
+        count = f"at least {low} item{'s' if low > 1 else ''}"
+    else:
+        count = f"at most {high} items"
+    item = _describe(info)
+    return message, f"a list of {count}" + (f", each {item}" if item else "")
 
 
 def _describe(info: FieldInfo | None) -> str | None:

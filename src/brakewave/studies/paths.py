@@ -29,6 +29,7 @@ from typing import Any, get_args
 from pydantic import BaseModel
 from pydantic.fields import FieldInfo
 
+from brakewave.components.base import public_fields
 from brakewave.components.brake import POSITION_TIMES, for_position
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import did_you_mean
@@ -105,9 +106,9 @@ def _field_info(parts: Sequence[str | int], text: str, file: str, field: str) ->
     for part in parts:
         if not isinstance(part, str) or part == "*":
             continue
-        holders = [m for m in candidates if part in m.model_fields]
+        holders = [m for m in candidates if part in public_fields(m)]
         if not holders:
-            keys = sorted({k for m in candidates for k in m.model_fields})
+            keys = sorted({k for m in candidates for k in public_fields(m)})
             raise ScenarioError(
                 f"no field {part!r} in this path{did_you_mean(part, keys)}",
                 file=file,

@@ -318,3 +318,51 @@ def test_checks_across_fields_name_the_field_and_its_range(text, field, valid) -
     message = str(caught.value)
     assert message.startswith(f"bad.toml, field '{field}': ")
     assert message.endswith(valid)
+
+
+@pytest.mark.parametrize(
+    ("text", "field", "message", "valid"),
+    [
+        (  # said "give `friction` exactly when material = 'custom'", no field or range
+            vehicle("coach-24m-block", '[vehicles.x.brake]\nmaterial = "custom"'),
+            "vehicles.x.brake.friction",
+            "material = 'custom' needs its friction law",
+            "a [brake.friction] table of the Karwatzki parameters k1 … k5",
+        ),
+        (  # said "List should have at least 1 item after validation"; valid "a quantity in m"
+            f"{HEAD}[track.profile]\nposition = []\ngradient = []\n"
+            '[[train]]\nvehicle = "coach-26m-disc"\n',
+            "track.profile.position",
+            "too few items (0), at least 1",
+            "a list of at least 1 item, each a quantity in m",
+        ),
+        (
+            vehicle(
+                "coach-26m-disc",
+                '[vehicles.x.brake.pad_friction_curve]\nspeed = ["0 km/h"]\nfriction = [0.3]',
+            ),
+            "vehicles.x.brake.pad_friction_curve.speed",
+            "too few items (1), at least 2",
+            "a list of 2 … 8 items",
+        ),
+    ],
+)
+def test_cross_field_and_length_errors_name_the_field_and_range(text, field, message, valid):
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="e.toml")
+    error = info.value
+    assert (error.field, error.message, error.valid) == (field, message, valid)
+
+
+def test_the_keys_offered_leave_out_what_the_package_sets_itself():
+    """'source_file', which the loader writes, was offered among the valid keys."""
+    import brakewave as bw
+
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(
+            f'{HEAD}sourcefile = "x"\n[[train]]\nvehicle = "coach-26m-disc"\n', file="e.toml"
+        )
+    assert "source_file" not in info.value.valid and "'solver'" in info.value.valid
+    with pytest.raises(ScenarioError) as info:
+        bw.load_scenario("coaches-10x30t").updated(sourcefile="x")
+    assert "source_file" not in str(info.value)

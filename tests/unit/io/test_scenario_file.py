@@ -244,11 +244,11 @@ BAD_VALUES = [
     ),
     (
         MINIMAL.replace("count = 3", "count = 0"),
-        ["train[1].count", "0", "an integer ≥ 1"],
+        ["train[1].count", "0", "an integer, 1 … 1000"],
     ),
     (
         MINIMAL.replace("count = 3", "count = 2.5"),
-        ["train[1].count", "2.5", "an integer ≥ 1"],
+        ["train[1].count", "2.5", "an integer, 1 … 1000"],
     ),
     # integers and booleans as TOML writes them: pydantic's lax mode would take these
     (
