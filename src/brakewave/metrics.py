@@ -16,7 +16,16 @@ from brakewave.physics.brakes import brake_onset_times
 from brakewave.physics.coupling import coupling_stored_energy
 from brakewave.physics.motion import vehicle_positions
 
-__all__ = ["Metrics", "brake_effective_times", "compute_metrics", "energy_audit"]
+__all__ = ["Metrics", "brake_effective_times", "compute_metrics", "energy_audit", "onset_end"]
+
+
+def onset_end(run_end: float, all_forces_equal_time: float | None) -> float:
+    """End of the "onset of braking" window shown by the figures and the report [s]: twice
+    the time at which all brake forces are equal (by then the train has run in and its
+    couplings carry their quasi-static share), at least 5 s, at most ``run_end``."""
+    equal = all_forces_equal_time
+    equal = 0.0 if equal is None or not np.isfinite(equal) else float(equal)
+    return min(float(run_end), max(2.0 * equal, 5.0))
 
 
 @dataclass(frozen=True)

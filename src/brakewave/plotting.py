@@ -31,6 +31,7 @@ __all__ = [
     "plot_brake_cylinder_pressure",
     "plot_brake_forces",
     "plot_coupling_forces",
+    "plot_coupling_forces_onset",
     "plot_peak_forces",
     "plot_speed",
     "render_comparison_figure",
@@ -127,7 +128,10 @@ def _no_data(ax: Axes, text: str) -> None:
 
 
 def plot_coupling_forces(
-    result: Any, ax: Axes | None = None, couplings: Iterable[int] | None = None
+    result: Any,
+    ax: Axes | None = None,
+    couplings: Iterable[int] | None = None,
+    time_range: tuple[float, float] | None = None,
 ) -> Axes:
     """Force in every coupling against time, compression up.
 
@@ -140,6 +144,10 @@ def plot_coupling_forces(
         Axes to draw on; a new figure when omitted.
     couplings : int or iterable of int, optional
         Coupling number(s) to draw, 1 … n−1 from the front [-]; all of them when omitted.
+    time_range : (float, float), optional
+        Draw only the samples from ``t0`` to ``t1`` [s] (the force axis fits them), e.g. the
+        onset of braking, ``(0, brakewave.metrics.onset_end(...))``; the whole run when
+        omitted.
 
     Returns
     -------
@@ -154,27 +162,54 @@ def plot_coupling_forces(
     for j in numbers:
         if not 1 <= j <= force.shape[1]:
             raise ValueError(f"coupling {j} is outside the train (1 … {force.shape[1]})")
+    time = np.asarray(result.time, dtype=float)
+    rows = slice(None)
+    if time_range is not None:
+        t0, t1 = (float(t) for t in time_range)
+        if not t0 < t1:
+            raise ValueError(f"time_range must run forward (t0 < t1), got ({t0:g}, {t1:g}) s")
+        rows = (time >= t0) & (time <= t1)
     ax = _new_axes(ax)
     entries = _plot_lines(
         ax,
-        result.time,
-        force[:, [j - 1 for j in numbers]] / NEWTON_PER_KILONEWTON,
+        time[rows],
+        force[rows][:, [j - 1 for j in numbers]] / NEWTON_PER_KILONEWTON,
         numbers,
         [f"coupling {j}" for j in numbers],
         "coupling",
     )
+    if time_range is not None:
+        ax.set_xlim(t0, t1)
     if force.shape[1] == 0:
         _no_data(ax, "no couplings: a single vehicle")
     else:
         ax.axhline(0.0, color="black", linewidth=0.6)
+    window = "" if time_range is None else f", {t0:g}–{t1:.3g} s"
     return _finish(
         ax,
-        f"Coupling forces: {_scenario_name(result)}",
+        f"Coupling forces: {_scenario_name(result)}{window}",
         "time [s]",
         "coupling force [kN] (compression +, tension −)",
         entries,
         outside=True,
     )
+
+
+def plot_coupling_forces_onset(result: Any, ax: Axes | None = None) -> Axes:
+    """:func:`plot_coupling_forces` over the onset of braking, from the start of the run to
+    :func:`brakewave.metrics.onset_end` (twice the time at which all brake forces are equal,
+    at least 5 s): the run-in of the train, which the whole run's figure squeezes into its
+    first tenth."""
+    from brakewave.metrics import onset_end
+
+    time = np.asarray(result.time, dtype=float)
+    metrics = getattr(result, "metrics", None)
+    end = onset_end(float(time[-1]), getattr(metrics, "all_forces_equal_time", None))
+    ax = plot_coupling_forces(result, ax=ax, time_range=(float(time[0]), end))
+    ax.set_title(
+        f"Coupling forces, onset of braking: {_scenario_name(result)} ({time[0]:g}–{end:.3g} s)"
+    )
+    return ax
 
 
 def _as_sequence(results: Any) -> list[Any]:
@@ -400,6 +435,7 @@ def _png_bytes(ax: Axes) -> bytes:
 
 RUN_FIGURES = (
     "coupling_forces.png",
+    "coupling_forces_onset.png",
     "peak_forces.png",
     "speed.png",
     "brake_cylinder_pressure.png",
@@ -422,13 +458,15 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
     Returns
     -------
     dict of str to bytes
-        ``coupling_forces.png``, ``peak_forces.png``, ``speed.png``,
+        ``coupling_forces.png``, ``coupling_forces_onset.png``, ``peak_forces.png``,
+        ``speed.png``,
         ``brake_cylinder_pressure.png`` and ``brake_forces.png`` (for a result with brake
         forces); ``adhesion.png`` for a run with an adhesion model.
     """
     wanted = set(RUN_FIGURES if names is None else names)
     plots = {
         "coupling_forces.png": plot_coupling_forces,
+        "coupling_forces_onset.png": plot_coupling_forces_onset,
         "peak_forces.png": plot_peak_forces,
         "speed.png": plot_speed,
         "brake_cylinder_pressure.png": plot_brake_cylinder_pressure,

@@ -269,11 +269,18 @@ class Result:
             payloads |= render_run_figures(self)
         return write_payloads(directory, payloads)
 
-    def plot_coupling_forces(self, ax=None, couplings=None):
-        """Force in every coupling against time (see :mod:`brakewave.plotting`)."""
+    def plot_coupling_forces(self, ax=None, couplings=None, time_range=None):
+        """Force in every coupling against time, optionally over ``time_range`` = (t0, t1)
+        [s] only (see :mod:`brakewave.plotting`)."""
         from brakewave.plotting import plot_coupling_forces
 
-        return plot_coupling_forces(self, ax=ax, couplings=couplings)
+        return plot_coupling_forces(self, ax=ax, couplings=couplings, time_range=time_range)
+
+    def plot_coupling_forces_onset(self, ax=None):
+        """Force in every coupling over the onset of braking (the run-in of the train)."""
+        from brakewave.plotting import plot_coupling_forces_onset
+
+        return plot_coupling_forces_onset(self, ax=ax)
 
     def plot_peak_forces(self, ax=None):
         """Peak compression and tension along the train."""

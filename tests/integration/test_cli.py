@@ -27,6 +27,7 @@ RUN_FILES = {
     "summary.json",
     "peaks.csv",
     "coupling_forces.png",
+    "coupling_forces_onset.png",
     "peak_forces.png",
     "speed.png",
     "brake_cylinder_pressure.png",
@@ -380,7 +381,7 @@ print("same", len(serial))
 """
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["same", "11"]
+    assert done.stdout.split() == ["same", "12"]
 
 
 def test_a_single_vehicle_has_no_coupling_numbers_in_compare(runner, tmp_path) -> None:

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from numpy.testing import assert_allclose
+from numpy.testing import assert_allclose, assert_array_equal
 
 from brakewave import plotting
 
@@ -106,6 +106,7 @@ def test_save_run_figures_writes_pngs(tmp_path) -> None:
     assert names == [
         "brake_cylinder_pressure.png",
         "coupling_forces.png",
+        "coupling_forces_onset.png",
         "peak_forces.png",
         "speed.png",
     ]
@@ -230,3 +231,28 @@ def test_adhesion_without_a_model_says_so() -> None:
     result.adhesion_available = np.full((result.time.size, 4), np.nan)
     ax = plotting.plot_adhesion(result)
     assert "no adhesion model" in ax.texts[0].get_text()
+
+
+def test_coupling_forces_over_a_time_range_and_the_onset() -> None:
+    """The whole run squeezes the run-in of the train into its first tenth; the onset figure
+    draws the samples up to twice the all-forces-equal time (at least 5 s), its force axis
+    fitted to them."""
+    import brakewave
+    from brakewave.metrics import onset_end
+
+    result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t"))
+    end = onset_end(float(result.time[-1]), result.metrics.all_forces_equal_time)
+    assert end == pytest.approx(2.0 * result.metrics.all_forces_equal_time)
+    assert 5.0 < end < 0.5 * result.time[-1]
+    ax = plotting.plot_coupling_forces_onset(result)
+    assert ax.get_xlim() == pytest.approx((0.0, end))
+    assert "onset of braking" in ax.get_title()
+    line = ax.get_lines()[0]
+    inside = result.time <= end
+    assert_array_equal(line.get_xdata(), result.time[inside])
+    assert_array_equal(line.get_ydata(), result.coupling_force[inside, 0] / 1e3)
+    ax = result.plot_coupling_forces(couplings=5, time_range=(2.0, 4.0))
+    assert ax.get_lines()[0].get_xdata().min() >= 2.0
+    with pytest.raises(ValueError, match="run forward"):
+        plotting.plot_coupling_forces(result, time_range=(4.0, 2.0))
+    assert onset_end(3.0, None) == 3.0 and onset_end(60.0, 1.0) == 5.0

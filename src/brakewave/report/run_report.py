@@ -89,11 +89,10 @@ PHASE_NAMES = (
 
 
 def onset_end(data: RunData) -> float:
-    """End of the "onset of braking" window [s]: twice the all-forces-equal time, at least
-    5 s, at most the end of the run."""
-    equal = _float(data.summary.get("all_forces_equal_time"))
-    equal = 0.0 if np.isnan(equal) else equal
-    return min(float(data.time[-1]), max(2.0 * equal, 5.0))
+    """End of the "onset of braking" window [s] (:func:`brakewave.metrics.onset_end`)."""
+    from brakewave.metrics import onset_end as window_end
+
+    return window_end(float(data.time[-1]), data.summary.get("all_forces_equal_time"))
 
 
 def _float(value: Any) -> float:
