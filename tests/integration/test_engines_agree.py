@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+import brakewave as bw
+
 CASES = ("coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-9x50t")
 
 
@@ -59,3 +61,22 @@ def test_both_engines_report_their_cost(founding_fast, founding_scipy, case):
     assert fast.rejected_steps > 0 and ref.rejected_steps >= 0
     assert ref.rhs_evaluations >= 6 * (ref.accepted_steps + ref.rejected_steps)
     assert 0.5 < ref.accepted_steps / fast.accepted_steps < 2.0
+
+
+OTHER_CASES = [name for name, _ in bw.list_cases() if name not in CASES]
+
+
+@pytest.mark.parametrize("case", OTHER_CASES)
+def test_every_packaged_case_agrees(case):
+    """The same acceptance on the other packaged cases (their brake equipment, schedules,
+    WSP, freight slack): stopping distance within 0.5 %, every peak within 0.5 % of the
+    train's largest (docs/convergence.md lists the measured errors; the worst, 0.17 %, is
+    the compression of freight-loco-20x90t-G)."""
+    scenario = bw.load_scenario(case)
+    fast, ref = bw.simulate(scenario).metrics, bw.simulate(scenario, engine="scipy").metrics
+    assert fast.stopped == ref.stopped
+    if fast.stopped:
+        assert_allclose(fast.stopping_distance, ref.stopping_distance, rtol=5e-3)
+    scale = max(ref.max_compression.max(), ref.max_tension.max(), 1.0)
+    assert_allclose(fast.max_compression, ref.max_compression, rtol=0, atol=5e-3 * scale)
+    assert_allclose(fast.max_tension, ref.max_tension, rtol=0, atol=5e-3 * scale)

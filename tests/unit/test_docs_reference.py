@@ -122,3 +122,10 @@ def test_the_complete_example_gives_the_figures_its_text_states(tmp_path):
     assert f"{summary['stopping_time']:.2f}" == time
     assert f"{summary['max_tension'] / 1e3:.1f}" == tension
     assert summary["max_tension_coupling"] == int(coupling)
+
+
+def test_the_convergence_page_covers_every_packaged_case():
+    """docs/convergence.md (docs/generate_convergence.py) has a row for each packaged case."""
+    text = (ROOT / "docs" / "convergence.md").read_text(encoding="utf-8")
+    missing = [name for name, _ in list_cases() if f"| `{name}` |" not in text]
+    assert not missing, f"regenerate docs/convergence.md: {missing}"
