@@ -41,6 +41,10 @@ def test_study_writes_table_summary_and_figures(tmp_path) -> None:
         assert f"│ {metric} " in result.output  # whole names in an 80-column table
     assert "e+0" not in result.output  # forces as 45,382, not 4.538e+04
     assert "no random draws" in result.output and "seed None" not in result.output
+    # the speed drives the stopping distance (ρ); the composition (a factor: η) shows too
+    influences = " ".join(result.output.split())
+    assert "most influential on stopping_distance: initial_speed (ρ +0.96)" in influences
+    assert "composition (η 0." in influences
     table = pd.read_parquet(out / "results.parquet")
     assert list(table["variant"]) == list(range(6))
     assert list(table["composition"]) == ["ten"] * 3 + ["six"] * 3

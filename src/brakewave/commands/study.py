@@ -144,8 +144,25 @@ def _report(loaded, run, paths, directory: Path) -> None:
         moving = item.get("not_stopped", 0)
         among = f" (of {item['count']:,} variants, {moving:,} not stopped)" if moving else ""
         stdout.print(f"P({metric} > {limit}) = {shown}{among}", markup=False)
+    _print_influences(content)
     _note_statuses(content["status"])
     _print_written(paths, directory)
+
+
+def _print_influences(content) -> None:
+    """The strongest influences on the stopping distance and the peak compression: rank
+    correlation ρ of a numeric parameter, correlation ratio η of a factor (docs/studies.md)."""
+    from brakewave.cli import stdout
+    from brakewave.studies.analysis import strongest
+
+    for metric in content.get("sensitivity", {}):
+        ranked = [item for item in strongest(content, metric) if abs(item[1]) >= 0.05]
+        if ranked:
+            shown = ", ".join(
+                f"{name} ({'η' if factor else 'ρ'} {value:+.2f})".replace("η +", "η ")
+                for name, value, factor in ranked
+            )
+            stdout.print(f"most influential on {metric}: {shown}", markup=False)
 
 
 def _note_statuses(statuses: dict[str, int]) -> None:

@@ -49,6 +49,7 @@ __all__ = [
     "render_analysis",
     "scatter_figure",
     "sensitivity",
+    "strongest",
     "summary",
     "tornado_figure",
 ]
@@ -230,6 +231,16 @@ def _ranked(
     """(name, value, is a factor) of the ``top`` largest |ρ| and η, smallest first."""
     items = [(k, v, False) for k, v in numeric.items()] + [(k, v, True) for k, v in factors.items()]
     return sorted(items, key=lambda item: abs(item[1]))[-top:]
+
+
+def strongest(
+    content: Mapping[str, Any], metric: str, top: int = 3
+) -> list[tuple[str, float, bool]]:
+    """The ``top`` parameters and factors with the largest |ρ| or η for ``metric`` in a
+    summary (:func:`summary`), largest first: (name, value, is a factor)."""
+    numeric = content.get("sensitivity", {}).get(metric, {})
+    factors = content.get("factor_sensitivity", {}).get(metric, {})
+    return _ranked(numeric, factors, top)[::-1]
 
 
 def tornado_figure(
