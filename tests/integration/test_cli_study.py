@@ -162,7 +162,8 @@ def test_a_scheduler_that_cannot_be_reached_is_a_user_error(tmp_path) -> None:
     assert not out.exists()
 
 
-def test_a_draw_out_of_range_is_found_before_anything_runs(tmp_path) -> None:
+@pytest.mark.parametrize("per_item", ["true", "false"])
+def test_a_draw_out_of_range_is_found_before_anything_runs(tmp_path, per_item) -> None:
     """Variant 10 of 40 drew a pad friction above 1: study.json and three finished chunks
     stayed behind ("nothing written", said the docs), and the corrected study was refused
     as another study in that directory. The extreme draws are now checked first."""
@@ -173,7 +174,7 @@ def test_a_draw_out_of_range_is_found_before_anything_runs(tmp_path) -> None:
     path.write_text(
         'base = "coaches-10x30t"\nseed = 3\nsamples = 40\nchunk_size = 4\n[[random]]\n'
         'field = "train.vehicles[*].brake.pad_friction"\ndistribution = "normal"\n'
-        "mean = 0.9\nstd = 0.2\nper_item = true\n"
+        f"mean = 0.9\nstd = 0.2\nper_item = {per_item}\n"
     )
     with pytest.raises(bw.ScenarioError, match="drew an invalid"):
         check_draws(load_study(path))

@@ -190,13 +190,14 @@ def check_draws(study: Study) -> None:
     if not study.random:
         return
     per_composition = _grid_size(study) * study.samples
+    shared = {p.path.text: k for k, p in enumerate(study.random, start=1) if not p.per_item}
     for c, composition in enumerate(study.compositions):
         extremes: dict[int, tuple[float, int, float, int]] = {}  # table: (min, s, max, s)
         for sample in range(study.samples):
             _, columns, sources = _draws(study, sample, composition.scenario)
-            for column, table in sources.items():
-                value = columns.get(column)
-                if not isinstance(value, int | float) or isinstance(value, bool):
+            for column, value in columns.items():
+                table = sources.get(column, shared.get(column))  # one column per item, or one
+                if table is None or not isinstance(value, int | float) or isinstance(value, bool):
                     continue  # a choice of names: validated with the study
                 low, s_low, high, s_high = extremes.get(table, (value, sample, value, sample))
                 if value < low:
