@@ -271,61 +271,18 @@ def _no_resistance(vehicle: Any) -> bool:
     return a + c * dv * dv <= 0.0
 
 
-def _note_solid(result: Any) -> None:
-    """Name the couplings whose buffers or draw gear went beyond their stroke: the force
-    there rises on the solid stiffness, a stand-in for the end stop (docs/model.md)."""
-    summary = result.summary()
-    for side, elements in (("compression", "buffers"), ("tension", "draw gear")):
-        couplings = summary[f"couplings_solid_in_{side}"]
-        if couplings:
-            stderr.print(
-                f"note: {result.scenario.name}: the {elements} went solid (beyond their stroke) "
-                f"at coupling{'s' if len(couplings) > 1 else ''} {_ranges(couplings)}; the "
-                "force there rises on the solid stiffness (docs/model.md)",
-                markup=False,
-                highlight=False,
-            )
-
-
-WET_RAIL_ADHESION = 0.20
-"""The upper end of a wet rail's adhesion (0.10–0.20, physics.md §2.4 [C]): a friction brake
-that needs more is pointed out (:func:`_note_adhesion`)."""
-
-
-def _note_adhesion(result: Any) -> None:
-    """Name the vehicles whose friction brake needs more adhesion, F_f/(m g), than a wet rail
-    gives while nothing limits it to the adhesion (no adhesion model on the track, or no WSP
-    on the vehicle): the model does not lock their wheels, so on a real rail they would slide
-    and stop later than computed."""
-    import numpy as np
-
-    used = result.metrics.max_adhesion_used
-    unlimited = np.all(np.isnan(result.adhesion_available), axis=0)
-    high = [i + 1 for i in range(result.n_vehicles) if unlimited[i] and used[i] > WET_RAIL_ADHESION]
-    if not high:
-        return
-    worst = max(float(used[k - 1]) for k in high)
-    stderr.print(
-        f"note: {result.scenario.name}: the friction brake{'s' if len(high) > 1 else ''} of "
-        f"vehicle{'s' if len(high) > 1 else ''} {_ranges(high)} need{'' if len(high) > 1 else 's'} "
-        f"up to {worst:.2f} of wheel–rail adhesion, more than a wet rail gives (0.10–0.20; dry "
-        "0.20–0.40). Nothing limits the brake force to the adhesion here: on a wet rail these "
-        "wheels would slide and the train stop later. A track [adhesion] model with wheel-slide "
-        "protection limits it (docs/brake-equipment.md)",
-        markup=False,
-        highlight=False,
-    )
+def _note_run(result: Any) -> None:
+    """Print the run's notes (:meth:`brakewave.results.Result.notes`): buffers gone solid,
+    brakes that need more adhesion than a wet rail gives."""
+    for text in result.notes():
+        stderr.print(f"note: {result.scenario.name}: {text}", markup=False, highlight=False)
 
 
 def _ranges(numbers: list[int]) -> str:
     """``[1, 2, 3, 7]`` as ``"1–3, 7"``."""
-    runs: list[list[int]] = []
-    for k in numbers:
-        if runs and k == runs[-1][1] + 1:
-            runs[-1][1] = k
-        else:
-            runs.append([k, k])
-    return ", ".join(f"{a}–{b}" if b > a else f"{a}" for a, b in runs)
+    from brakewave.results import ranges
+
+    return ranges(numbers)
 
 
 def _safe_name(name: str) -> str:
@@ -486,8 +443,7 @@ def run(
     stdout.print(_summary_table(result))
     _print_written(_write(directory, payloads), directory)
     _note_not_stopped(result)
-    _note_solid(result)
-    _note_adhesion(result)
+    _note_run(result)
     _warn_stale(directory, payloads)
 
 
@@ -709,8 +665,7 @@ def compare(
     _print_written(_write(output, payloads), output)
     for result in results:
         _note_not_stopped(result)
-        _note_solid(result)
-        _note_adhesion(result)
+        _note_run(result)
 
 
 @app.command()

@@ -21,7 +21,7 @@ from brakewave.scenario import Scenario
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["COLUMN_UNITS", "Result", "SolverStats"]
+__all__ = ["COLUMN_UNITS", "WET_RAIL_ADHESION", "Result", "SolverStats", "run_notes"]
 
 COLUMN_UNITS = {
     "time": "s",
@@ -185,6 +185,12 @@ class Result:
             }
         return summary
 
+    def notes(self) -> list[str]:
+        """What to know before trusting the numbers, in words (:func:`run_notes`): buffers
+        gone solid, brakes that need more adhesion than a wet rail gives; empty when
+        nothing needs saying. ``brakewave run`` prints them and the report shows them."""
+        return run_notes(self.summary(), self.scenario)
+
     def peaks_dataframe(self) -> pd.DataFrame:
         """Peak compression and tension of every coupling with their times: columns
         ``coupling`` [-] (1 = front), ``max_compression`` [N], ``max_compression_time`` [s],
@@ -311,6 +317,60 @@ class Result:
         from brakewave.plotting import plot_adhesion
 
         return plot_adhesion(self, ax=ax, vehicles=vehicles)
+
+
+WET_RAIL_ADHESION = 0.20
+"""The upper end of a wet rail's adhesion (0.10–0.20, physics.md §2.4 [C]): a friction brake
+that needs more, with nothing to limit it, is pointed out (:func:`run_notes`)."""
+
+
+def ranges(numbers: list[int]) -> str:
+    """``[1, 2, 3, 7]`` as ``"1–3, 7"``."""
+    runs: list[list[int]] = []
+    for k in numbers:
+        if runs and k == runs[-1][1] + 1:
+            runs[-1][1] = k
+        else:
+            runs.append([k, k])
+    return ", ".join(f"{a}–{b}" if b > a else f"{a}" for a, b in runs)
+
+
+def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
+    """What a user should know before trusting a run's numbers, in words, from its
+    ``summary()`` and scenario (so the report of a saved run shows the same as the command
+    line): buffers or draw gear gone solid (their force then follows the stand-in solid
+    stiffness), and friction brakes that need more adhesion than a wet rail gives while
+    nothing limits them to it (no adhesion model, or no WSP: their wheels never slide)."""
+    notes = []
+    for side, elements in (("compression", "buffers"), ("tension", "draw gear")):
+        couplings = summary.get(f"couplings_solid_in_{side}") or []
+        if couplings:
+            notes.append(
+                f"the {elements} went solid (beyond their stroke) at "
+                f"coupling{'s' if len(couplings) > 1 else ''} {ranges(couplings)}; the force "
+                "there rises on the solid stiffness, a stand-in for the end stop (docs/model.md)"
+            )
+    used = summary.get("max_adhesion_used_per_vehicle") or []
+    model = scenario.track.adhesion is not None
+    high = [
+        i + 1
+        for i, (vehicle, demand) in enumerate(zip(scenario.train.vehicles, used, strict=False))
+        if demand is not None
+        and demand > WET_RAIL_ADHESION
+        and not (model and vehicle.wsp is not None)
+    ]
+    if high:
+        worst = max(float(used[k - 1]) for k in high)
+        many = len(high) > 1
+        notes.append(
+            f"the friction brake{'s' if many else ''} of vehicle{'s' if many else ''} "
+            f"{ranges(high)} need{'' if many else 's'} up to {worst:.2f} of wheel–rail adhesion, "
+            "more than a wet rail gives (0.10–0.20; dry 0.20–0.40). Nothing limits the brake "
+            "force to the adhesion here: on a wet rail these wheels would slide and the train "
+            "stop later. A track [adhesion] model with wheel-slide protection limits it "
+            "(docs/brake-equipment.md)"
+        )
+    return notes
 
 
 def _num(value: float) -> float | None:

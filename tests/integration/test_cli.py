@@ -302,12 +302,12 @@ def test_couplings_gone_solid_are_named(monkeypatch) -> None:
     assert summary["couplings_solid_in_tension"] == list(range(21, 175))
     buffer = io.StringIO()
     monkeypatch.setattr(cli, "stderr", Console(file=buffer, width=200))
-    cli._note_solid(result)
+    cli._note_run(result)
     note = buffer.getvalue()
     assert "the buffers went solid (beyond their stroke) at couplings 21–199" in note
     assert "the draw gear went solid (beyond their stroke) at couplings 21–174" in note
     buffer.truncate(0)
-    cli._note_solid(brakewave.simulate("coaches-10x30t"))
+    cli._note_run(brakewave.simulate("coaches-10x30t"))
     assert buffer.getvalue().strip("\x00") == ""
     assert cli._ranges([1, 2, 3, 7, 9, 10]) == "1–3, 7, 9–10"
 

@@ -131,3 +131,30 @@ def test_a_run_in_which_no_brake_acted_is_reported_without_a_warning(tmp_path) -
         result = CliRunner().invoke(app, ["report", str(out)])
     assert result.exit_code == 0, result.output
     assert "Warning" not in result.output
+
+
+def test_the_report_opens_with_the_notes_the_command_line_prints(tmp_path) -> None:
+    """The command line warned that the empty wagons need 0.40 of adhesion, while the
+    report said "No adhesion model: no vehicle is adhesion-limited". The notes now head the
+    report (also when rebuilt from the directory), with each vehicle's adhesion demand."""
+    out = tmp_path / "run"
+    case = "freight-loco-15-wagons-mixed-load"
+    done = CliRunner().invoke(app, ["run", case, "-o", str(out), "--report"])
+    assert done.exit_code == 0, done.output
+    for html in (
+        (out / "report.html").read_text(),
+        _rebuilt(out, tmp_path / "again.html"),
+    ):
+        notes = html.split('<section class="notes" id="notes">')[1].split("</section>")[0]
+        assert "The friction brakes of vehicles 2–6 need up to 0.40 of wheel–rail" in notes
+        assert "no vehicle is adhesion-limited" not in html
+        assert "<td >more than a wet rail gives</td>" in html
+    founding = tmp_path / "founding"
+    CliRunner().invoke(app, ["run", "coaches-10x30t", "-o", str(founding), "--report"])
+    assert 'class="notes"' not in (founding / "report.html").read_text()
+
+
+def _rebuilt(directory, target) -> str:
+    result = CliRunner().invoke(app, ["report", str(directory), "-o", str(target)])
+    assert result.exit_code == 0, result.output
+    return target.read_text()

@@ -219,3 +219,12 @@ def test_vehicle_stopping_distance_is_nan_for_a_vehicle_still_moving(make_scenar
     assert not r.metrics.stopped
     assert np.isnan(r.metrics.vehicle_stopping_distance).all()
     assert np.isnan(r.metrics.vehicle_stopping_time).all()
+
+
+def test_notes_say_what_to_know_before_trusting_the_numbers() -> None:
+    """``Result.notes()``: nothing for the founding case; the empty wagons' adhesion demand
+    for the mixed freight train; none for a vehicle that WSP limits to the adhesion."""
+    assert bw.simulate(bw.load_scenario("coaches-10x30t")).notes() == []
+    notes = bw.simulate(bw.load_scenario("freight-loco-15-wagons-mixed-load")).notes()
+    assert len(notes) == 1 and notes[0].startswith("the friction brakes of vehicles 2–6 need")
+    assert bw.simulate(bw.load_scenario("coaches-10x30t-wsp")).notes() == []

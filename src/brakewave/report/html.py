@@ -36,6 +36,8 @@ section { background:#fff; border:1px solid var(--line); border-radius:8px; padd
   margin:1rem 0; }
 section h2 { margin:.1rem 0 .6rem; font-size:1.15rem; }
 .lead { color:var(--muted); margin-top:0; }
+section.notes { border-color:#f0b429; background:#fffbea; }
+section.notes li { margin:.2rem 0; }
 .cards { display:grid; grid-template-columns:repeat(auto-fill,minmax(170px,1fr)); gap:.7rem; }
 .card { border:1px solid var(--line); border-radius:6px; padding:.55rem .7rem; }
 .card .v { font-size:1.35rem; font-weight:600; } .card .k { color:var(--muted); font-size:.82rem; }

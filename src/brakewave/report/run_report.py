@@ -34,6 +34,7 @@ def render_run_report(result: Any) -> str:
 def render_run_data(data: RunData) -> str:
     """The HTML report of one run from its :class:`~brakewave.report.data.RunData`."""
     sections = [
+        *notes_section(data),
         section("Scenario", scenario_text(data.scenario) + composition_svg(data.scenario)),
         section("Key figures", key_figures(data), anchor="key-figures"),
         coupling_section(data),
@@ -53,6 +54,20 @@ def render_run_data(data: RunData) -> str:
         sections,
         footer=f"brakewave {version}",
     )
+
+
+def notes_section(data: RunData) -> list[str]:
+    """The run's notes (:func:`brakewave.results.run_notes`, as ``brakewave run`` prints
+    them) at the top of the page, before anyone reads a number; none when nothing needs
+    saying."""
+    from brakewave.results import run_notes
+
+    notes = run_notes(data.summary, data.scenario)
+    if not notes:
+        return []
+    items = "".join(f"<li>{esc(text[0].upper() + text[1:])}.</li>" for text in notes)
+    body = section("Before you use these numbers", f"<ul>{items}</ul>", anchor="notes")
+    return [body.replace("<section", '<section class="notes"', 1)]
 
 
 def phase_markers(data: RunData) -> list[Marker]:
@@ -308,6 +323,32 @@ def brake_force_section(data: RunData) -> list[str]:
     return [section("Brake forces and adhesion", body + adhesion_figure(data))]
 
 
+def _adhesion_demand(data: RunData) -> str:
+    """Without an adhesion model: the largest adhesion each vehicle's friction brake asks of
+    the rail, F_f/(m g), against a wet rail's (the brakes are not limited to it)."""
+    from brakewave.results import WET_RAIL_ADHESION
+
+    demand = np.nanmax(np.where(np.isfinite(data.adhesion_used), data.adhesion_used, 0.0), axis=0)
+    rows = [
+        [
+            str(i + 1),
+            f"{value:.3f}",
+            "more than a wet rail gives" if value > WET_RAIL_ADHESION else "",
+        ]
+        for i, value in enumerate(demand)
+    ]
+    shown = "each friction brake asks"
+    if len(rows) > 20:  # a long train: its ten most demanding vehicles
+        rows = [rows[i] for i in np.argsort(-demand, kind="stable")[:10]]
+        shown = "the ten most demanding of its vehicles' friction brakes ask"
+    lead = (
+        "<p>No adhesion model: nothing limits the brakes to the adhesion, so their wheels "
+        f"never slide. The largest adhesion {shown} of the rail, F<sub>f</sub>"
+        f"/(m g), against a wet rail's 0.10–{WET_RAIL_ADHESION:.2f} (dry 0.20–0.40):</p>"
+    )
+    return lead + table(["vehicle", "adhesion demanded [-]", ""], rows, [True, True, False])
+
+
 def adhesion_figure(data: RunData) -> str:
     """Adhesion used and available of a few vehicles with an adhesion model ("" without)."""
     used, available = data.adhesion_used, data.adhesion_available
@@ -315,7 +356,7 @@ def adhesion_figure(data: RunData) -> str:
         return ""
     limited = [i for i in range(available.shape[1]) if np.isfinite(available[:, i]).any()]
     if not limited:
-        return "<p>No adhesion model: no vehicle is adhesion-limited.</p>"
+        return _adhesion_demand(data)
     chosen = sorted({limited[0], limited[len(limited) // 2], limited[-1]})
     series = []
     for i, colour in zip(chosen, palette(len(chosen)), strict=True):
