@@ -251,20 +251,26 @@ def plot_peak_forces(
         return _finish(
             ax, f"Peak coupling forces: {', '.join(names)}", "coupling number [-]", "", 0
         )
+    single = len(runs) == 1
     for run, name, colour in zip(runs, names, _colours(len(runs)), strict=True):
         compression = np.asarray(run.metrics.max_compression, dtype=float)
         tension = np.asarray(run.metrics.max_tension, dtype=float)
         number = np.arange(1, compression.size + 1)
+        # one run: compression blue and tension red, as in the HTML report; several: one
+        # colour per scenario, compression solid and tension dashed
+        up, down = (COMPRESSION_COLOUR, TENSION_COLOUR) if single else (colour, colour)
         ax.plot(
             number,
             compression / NEWTON_PER_KILONEWTON,
             "o-",
-            color=colour,
+            color=up,
             label=f"{name}: compression",
         )
         ax.plot(
-            number, -tension / NEWTON_PER_KILONEWTON, "s--", color=colour, label=f"{name}: tension"
+            number, -tension / NEWTON_PER_KILONEWTON, "s--", color=down, label=f"{name}: tension"
         )
+        if single:
+            _mark_train_peaks(ax, run, number, compression, tension)
     ax.axhline(0.0, color="black", linewidth=0.6)
     ax.xaxis.get_major_locator().set_params(integer=True)
     subject = " vs ".join(names) if len(names) <= 2 else f"{len(names)} scenarios"
@@ -274,8 +280,65 @@ def plot_peak_forces(
         title,
         "coupling number from the front [-]",
         "peak force [kN] (compression +, tension −)",
-        2 * len(runs),
+        len(ax.get_legend_handles_labels()[1]),
     )
+
+
+COMPRESSION_COLOUR, TENSION_COLOUR = "#1f77b4", "#d62728"
+"""Peak compression and tension of one run, as the HTML report draws them."""
+
+
+def _mark_train_peaks(ax: Axes, run: Any, number, compression, tension) -> None:
+    """Label the train's largest compression and tension with their coupling and time, and
+    ring the couplings whose buffers or draw gear went solid (beyond their stroke: the force
+    there follows the stand-in solid stiffness)."""
+    metrics = run.metrics
+    ax.margins(y=0.3)  # room for the labels inside the axes
+    for peaks, times, sign, side in (
+        (compression, getattr(metrics, "max_compression_time", None), 1.0, "compression"),
+        (tension, getattr(metrics, "max_tension_time", None), -1.0, "tension"),
+    ):
+        if peaks.size == 0 or not np.max(peaks) > 1e-6:
+            continue
+        j = int(np.argmax(peaks))
+        when = "" if times is None else f" at {float(np.asarray(times)[j]):.2f} s"
+        if times is not None and float(np.asarray(times)[j]) >= _first_stop(run) - 1e-3:
+            when += ",\nas the vehicles come to rest"
+        ax.annotate(
+            f"max {side} {peaks[j] / NEWTON_PER_KILONEWTON:,.1f} kN\ncoupling {j + 1}{when}",
+            (number[j], sign * peaks[j] / NEWTON_PER_KILONEWTON),
+            xytext=(6, 8 * sign),
+            textcoords="offset points",
+            fontsize="small",
+            va="bottom" if sign > 0 else "top",
+            bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.8, "lw": 0},
+        )
+    for solid, peaks, sign, what in (
+        (getattr(metrics, "solid_compression", None), compression, 1.0, "buffers solid"),
+        (getattr(metrics, "solid_tension", None), tension, -1.0, "draw gear solid"),
+    ):
+        if solid is None or not np.any(solid):
+            continue
+        ring = np.asarray(solid, dtype=bool)
+        ax.plot(
+            number[ring],
+            sign * peaks[ring] / NEWTON_PER_KILONEWTON,
+            "o",
+            markerfacecolor="none",
+            markeredgecolor="black",
+            markersize=9,
+            label=what,
+        )
+
+
+def _first_stop(run: Any) -> float:
+    """Run time [s] at which the first vehicle comes to rest (∞ if none does)."""
+    stops = np.asarray(getattr(run.metrics, "vehicle_stopping_time", []), dtype=float)
+    stops = stops[np.isfinite(stops)]
+    if stops.size == 0:
+        return float("inf")
+    command = getattr(getattr(run.scenario, "brake_command", None), "start_time", 0.0)
+    return float(command) + float(np.min(stops))
 
 
 def _colours(count: int) -> list[str]:

@@ -256,3 +256,33 @@ def test_coupling_forces_over_a_time_range_and_the_onset() -> None:
     with pytest.raises(ValueError, match="run forward"):
         plotting.plot_coupling_forces(result, time_range=(4.0, 2.0))
     assert onset_end(3.0, None) == 3.0 and onset_end(60.0, 1.0) == 5.0
+
+
+def test_one_runs_peaks_say_where_and_when_and_mark_solid_couplings() -> None:
+    """The peak figure gave no clue when a peak came (the freight train's at the stop) nor
+    that buffers had gone solid; tension was blue here and red in the report."""
+    from matplotlib.colors import to_hex
+
+    import brakewave
+    from brakewave.io.scenario_file import parse_scenario
+
+    freight = brakewave.simulate(brakewave.load_scenario("freight-loco-15-wagons-mixed-load"))
+    ax = plotting.plot_peak_forces(freight)
+    texts = [t.get_text() for t in ax.texts]
+    m = freight.metrics
+    assert f"coupling 1 at {m.max_tension_time[0]:.2f} s" in texts[1]
+    assert "max tension 162.2 kN" in texts[1] and "as the vehicles come to rest" in texts[1]
+    compression, tension = ax.get_lines()[:2]
+    assert to_hex(compression.get_color()) == "#1f77b4" and to_hex(tension.get_color()) == "#d62728"
+    text = (
+        'name = "c60"\ninitial_speed = "250 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        'count = 60\n[solver]\nmax_time = "120 s"\n'
+    )
+    long = brakewave.simulate(parse_scenario(text, file="c60.toml"))
+    ax = plotting.plot_peak_forces(long)
+    rings = {line.get_label(): line for line in ax.get_lines()}
+    solid = long.summary()["couplings_solid_in_compression"]
+    assert solid and list(rings["buffers solid"].get_xdata()) == solid
+    # several runs keep one colour per scenario
+    ax = plotting.plot_peak_forces([freight, long])
+    assert not any("coupling" in t.get_text() for t in ax.texts)
