@@ -180,6 +180,7 @@ def plot_coupling_forces(
     )
     if time_range is not None:
         ax.set_xlim(t0, t1)
+    _mark_events(ax, result, float(time[rows][0]), float(time[rows][-1]))
     if force.shape[1] == 0:
         _no_data(ax, "no couplings: a single vehicle")
     else:
@@ -193,6 +194,58 @@ def plot_coupling_forces(
         entries,
         outside=True,
     )
+
+
+def _events(result: Any) -> list[tuple[float, str]]:
+    """The instants a reader of a force history needs: each command (a schedule's steps by
+    their action), the time all brake forces are equal (the run-in is over) and the
+    standstill."""
+    scenario = getattr(result, "scenario", None)
+    command = getattr(scenario, "brake_command", None)
+    events: list[tuple[float, str]] = []
+    if command is not None:
+        if command.kind == "schedule":
+            events += [(float(step.time), step.action) for step in command.schedule]
+        else:
+            events.append((float(command.time), "command"))
+    metrics = getattr(result, "metrics", None)
+    equal = getattr(metrics, "all_forces_equal_time", None)
+    if equal is not None and np.isfinite(equal):
+        events.append((float(equal), "forces equal"))
+    stop = getattr(metrics, "stopping_time", None)
+    if command is not None and stop is not None and np.isfinite(stop):
+        events.append((float(command.start_time) + float(stop), "standstill"))
+    return events
+
+
+def _mark_events(ax: Axes, result: Any, t0: float, t1: float) -> None:
+    """Dotted vertical lines, labelled at the top, at the :func:`_events` from t0 to t1."""
+    from matplotlib.transforms import blended_transform_factory
+
+    top = blended_transform_factory(ax.transData, ax.transAxes)
+    for when, what in _events(result):
+        if t0 <= when <= t1:
+            ax.axvline(when, color="0.45", linestyle=":", linewidth=0.9)
+            ax.text(
+                when, 0.99, f" {what}", transform=top, rotation=90, va="top", ha="left",
+                fontsize="x-small", color="0.3",
+            )  # fmt: skip
+
+
+ONSET_SHARE = 0.6
+"""``coupling_forces_onset.png`` is drawn only when the onset of braking covers less than
+this share of the run (slow G brakes and schedules of several commands have no short onset)."""
+
+
+def _onset_is_short(result: Any) -> bool:
+    from brakewave.metrics import onset_end
+
+    time = np.asarray(result.time, dtype=float)
+    if time.size < 2:
+        return False
+    metrics = getattr(result, "metrics", None)
+    end = onset_end(float(time[-1]), getattr(metrics, "all_forces_equal_time", None))
+    return end - time[0] < ONSET_SHARE * (time[-1] - time[0])
 
 
 def plot_coupling_forces_onset(result: Any, ax: Axes | None = None) -> Axes:
@@ -521,8 +574,8 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
     Returns
     -------
     dict of str to bytes
-        ``coupling_forces.png``, ``coupling_forces_onset.png``, ``peak_forces.png``,
-        ``speed.png``,
+        ``coupling_forces.png``, ``coupling_forces_onset.png`` (when the onset of braking
+        is shorter than :data:`ONSET_SHARE` of the run), ``peak_forces.png``, ``speed.png``,
         ``brake_cylinder_pressure.png`` and ``brake_forces.png`` (for a result with brake
         forces); ``adhesion.png`` for a run with an adhesion model.
     """
@@ -534,6 +587,8 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
         "speed.png": plot_speed,
         "brake_cylinder_pressure.png": plot_brake_cylinder_pressure,
     }
+    if not _onset_is_short(result):  # the whole run's figure shows it as well
+        del plots["coupling_forces_onset.png"]
     if getattr(result, "brake_force", None) is not None:
         plots["brake_forces.png"] = plot_brake_forces
     available = getattr(result, "adhesion_available", None)

@@ -286,3 +286,25 @@ def test_one_runs_peaks_say_where_and_when_and_mark_solid_couplings() -> None:
     # several runs keep one colour per scenario
     ax = plotting.plot_peak_forces([freight, long])
     assert not any("coupling" in t.get_text() for t in ax.texts)
+
+
+def test_force_histories_mark_the_commands_and_the_phases() -> None:
+    """A schedule's steps (service, release, emergency) were marked nowhere; the time all
+    forces are equal and the standstill neither. A run whose onset of braking covers most of
+    it (the schedule's) gets no separate onset figure."""
+    import brakewave
+
+    result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t-service"))
+    ax = plotting.plot_coupling_forces(result)
+    labels = [t.get_text().strip() for t in ax.texts]
+    steps = [step.action for step in result.scenario.brake_command.schedule]
+    assert labels[: len(steps)] == steps and labels[-2:] == ["forces equal", "standstill"]
+    lines = {
+        round(line.get_xdata()[0], 6) for line in ax.get_lines() if line.get_linestyle() == ":"
+    }
+    assert {float(step.time) for step in result.scenario.brake_command.schedule} <= lines
+    assert "coupling_forces_onset.png" not in plotting.render_run_figures(result)
+    founding = brakewave.simulate(brakewave.load_scenario("coaches-10x30t"))
+    assert "coupling_forces_onset.png" in plotting.render_run_figures(
+        founding, ["coupling_forces_onset.png"]
+    )
