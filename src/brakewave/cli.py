@@ -467,8 +467,19 @@ def _warn_stale(directory: Path, payloads: dict[str, bytes]) -> None:
 
 
 _FIGURE_GROUPS = (
-    ("coupling_forces.png", "coupling_forces_onset.png", "peak_forces.png"),
-    ("speed.png", "brake_cylinder_pressure.png", "brake_forces.png", "adhesion.png"),
+    (
+        "coupling_forces.png",
+        "coupling_forces_onset.png",
+        "coupling_force_map.png",
+        "peak_forces.png",
+    ),
+    (
+        "speed.png",
+        "brake_cylinder_pressure.png",
+        "brake_forces.png",
+        "adhesion.png",
+        "braking_curve.png",
+    ),
 )
 """The run's figures in two groups of about equal drawing time, one per forked process."""
 

@@ -30,6 +30,8 @@ __all__ = [
     "plot_adhesion",
     "plot_brake_cylinder_pressure",
     "plot_brake_forces",
+    "plot_braking_curve",
+    "plot_coupling_force_map",
     "plot_coupling_forces",
     "plot_coupling_forces_onset",
     "plot_peak_forces",
@@ -458,9 +460,112 @@ def plot_brake_cylinder_pressure(result: Any, ax: Axes | None = None) -> Axes:
         The axes drawn on, pressure [bar] against time [s].
     """
     pressure = np.asarray(result.brake_cylinder_pressure, dtype=float) / PASCAL_PER_BAR
+    available = getattr(result, "adhesion_available", None)
+    if available is not None and np.any(np.isfinite(available)):  # WSP acts on the force
+        return _plot_per_vehicle(
+            result,
+            ax,
+            pressure,
+            "Brake cylinder pressure as the distributor sets it (WSP acts on the force)",
+            "brake cylinder pressure [bar]",
+        )
     return _plot_per_vehicle(
         result, ax, pressure, "Brake cylinder pressure", "brake cylinder pressure [bar]"
     )
+
+
+def plot_braking_curve(result: Any, ax: Axes | None = None) -> Axes:
+    """Speed of the front vehicle against the distance it covers from the brake command: the
+    braking curve, the stopping distance marked.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``position`` [m] and ``speed`` [m/s] of vehicle 1 and
+        ``metrics.stopping_distance`` [m].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, speed [km/h] against distance [m].
+    """
+    time = np.asarray(result.time, dtype=float)
+    position = np.asarray(result.position, dtype=float)[:, 0]
+    speed = np.asarray(result.speed, dtype=float)[:, 0] / METRE_PER_SECOND_PER_KM_PER_HOUR
+    command = float(getattr(result.scenario.brake_command, "start_time", 0.0))
+    start = max(int(np.searchsorted(time, command, side="right")) - 1, 0)
+    origin = float(np.interp(command, time, position))
+    ax = _new_axes(ax)
+    ax.plot(position[start:] - origin, speed[start:], color=COMPRESSION_COLOUR, label="vehicle 1")
+    stop = getattr(result.metrics, "stopping_distance", float("nan"))
+    if np.isfinite(stop):
+        ax.axvline(stop, color="0.3", linestyle="--", linewidth=0.9)
+        ax.annotate(
+            f" stopping distance {stop:,.1f} m",
+            (stop, 0.95),
+            xycoords=("data", "axes fraction"),
+            ha="right",
+            va="top",
+            fontsize="small",
+        )
+    ax.set_xlim(left=0.0)
+    ax.set_ylim(bottom=0.0)
+    return _finish(
+        ax,
+        f"Braking curve: {_scenario_name(result)}",
+        "distance from the brake command [m]",
+        "speed [km/h]",
+        0,
+    )
+
+
+def plot_coupling_force_map(result: Any, ax: Axes | None = None) -> Axes:
+    """Force in every coupling against time as a colour map (compression red, tension blue,
+    symmetric about zero): a long train's run-in and its waves at a glance, where one line
+    per coupling cannot be told apart.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``time`` [s] and ``coupling_force`` [N].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, coupling number against time [s], colour in [kN].
+    """
+    force = np.asarray(result.coupling_force, dtype=float) / NEWTON_PER_KILONEWTON
+    time = np.asarray(result.time, dtype=float)
+    ax = _new_axes(ax)
+    if force.shape[1] == 0:
+        _no_data(ax, "no couplings: a single vehicle")
+        return _finish(ax, f"Coupling forces: {_scenario_name(result)}", "", "", 0)
+    bound = float(np.max(np.abs(force))) or 1.0
+    image = ax.imshow(
+        force.T,
+        aspect="auto",
+        origin="lower",
+        interpolation="nearest",
+        cmap="RdBu_r",
+        vmin=-bound,
+        vmax=bound,
+        extent=(float(time[0]), float(time[-1]), 0.5, force.shape[1] + 0.5),
+    )
+    ax.get_figure().colorbar(image, ax=ax, label="coupling force [kN] (compression +, tension −)")
+    ax.yaxis.get_major_locator().set_params(integer=True)
+    _finish(
+        ax,
+        f"Coupling forces along the train: {_scenario_name(result)}",
+        "time [s]",
+        "coupling number from the front [-]",
+        0,
+    )
+    ax.grid(False)  # no lines across the map
+    return ax
 
 
 def plot_brake_forces(result: Any, ax: Axes | None = None) -> Axes:
@@ -552,11 +657,13 @@ def _png_bytes(ax: Axes) -> bytes:
 RUN_FIGURES = (
     "coupling_forces.png",
     "coupling_forces_onset.png",
+    "coupling_force_map.png",
     "peak_forces.png",
     "speed.png",
     "brake_cylinder_pressure.png",
     "brake_forces.png",
     "adhesion.png",
+    "braking_curve.png",
 )
 """The figures of one run, in the order :func:`render_run_figures` gives them."""
 
@@ -589,15 +696,19 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
     }
     if not _onset_is_short(result):  # the whole run's figure shows it as well
         del plots["coupling_forces_onset.png"]
+    if np.shape(result.coupling_force)[1] > MAX_LEGEND_LINES:  # lines no longer told apart
+        plots["coupling_force_map.png"] = plot_coupling_force_map
     if getattr(result, "brake_force", None) is not None:
         plots["brake_forces.png"] = plot_brake_forces
     available = getattr(result, "adhesion_available", None)
     if available is not None and np.any(np.isfinite(available)):
         plots["adhesion.png"] = plot_adhesion
-    return {
-        name: _png_bytes(plot(result, ax=_file_axes()))
-        for name, plot in plots.items()
-        if name in wanted
+    if getattr(result, "position", None) is not None:
+        plots["braking_curve.png"] = plot_braking_curve
+    return {  # in the order of RUN_FIGURES, whichever process draws which
+        name: _png_bytes(plots[name](result, ax=_file_axes()))
+        for name in RUN_FIGURES
+        if name in plots and name in wanted
     }
 
 

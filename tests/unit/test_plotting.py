@@ -308,3 +308,39 @@ def test_force_histories_mark_the_commands_and_the_phases() -> None:
     assert "coupling_forces_onset.png" in plotting.render_run_figures(
         founding, ["coupling_forces_onset.png"]
     )
+
+
+def test_braking_curve_and_force_map() -> None:
+    """The braking curve is the front vehicle's speed against the distance from the command,
+    ending at the stopping distance; a long train gets the force map (one line per coupling
+    cannot be told apart), the founding train does not."""
+    import brakewave
+    from brakewave.io.scenario_file import parse_scenario
+
+    result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t"))
+    ax = plotting.plot_braking_curve(result)
+    curve = ax.get_lines()[0]
+    assert curve.get_xdata()[0] == pytest.approx(0.0)
+    assert curve.get_xdata()[-1] == pytest.approx(result.metrics.stopping_distance, rel=1e-9)
+    assert curve.get_ydata()[0] == pytest.approx(250.0) and curve.get_ydata()[-1] == 0.0
+    assert "stopping distance 1,885.9 m" in ax.texts[0].get_text()
+    assert "coupling_force_map.png" not in plotting.render_run_figures(result)
+    text = (
+        'name = "c12"\ninitial_speed = "160 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        "count = 12\n"
+    )
+    long = brakewave.simulate(parse_scenario(text, file="c12.toml"))
+    ax = plotting.plot_coupling_force_map(long)
+    (image,) = ax.get_images()
+    assert image.get_array().shape == (11, long.time.size)
+    bound = np.abs(long.coupling_force).max() / 1e3
+    assert image.get_clim() == pytest.approx((-bound, bound))
+    assert "coupling_force_map.png" in plotting.render_run_figures(long, ["coupling_force_map.png"])
+
+
+def test_the_wsp_cylinder_pressure_says_the_wsp_acts_on_the_force() -> None:
+    import brakewave
+
+    result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t-wsp"))
+    title = plotting.plot_brake_cylinder_pressure(result).get_title()
+    assert "WSP acts on the force" in title
