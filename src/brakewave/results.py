@@ -288,6 +288,18 @@ class Result:
 
         return plot_coupling_forces_onset(self, ax=ax)
 
+    def plot_coupling_force_map(self, ax=None):
+        """Force in every coupling against time as a colour map (long trains)."""
+        from brakewave.plotting import plot_coupling_force_map
+
+        return plot_coupling_force_map(self, ax=ax)
+
+    def plot_braking_curve(self, ax=None):
+        """Speed of the front vehicle against the distance from the brake command."""
+        from brakewave.plotting import plot_braking_curve
+
+        return plot_braking_curve(self, ax=ax)
+
     def plot_peak_forces(self, ax=None):
         """Peak compression and tension along the train."""
         from brakewave.plotting import plot_peak_forces

@@ -324,6 +324,7 @@ def test_braking_curve_and_force_map() -> None:
     assert curve.get_xdata()[-1] == pytest.approx(result.metrics.stopping_distance, rel=1e-9)
     assert curve.get_ydata()[0] == pytest.approx(250.0) and curve.get_ydata()[-1] == 0.0
     assert "stopping distance 1,885.9 m" in ax.texts[0].get_text()
+    assert result.plot_braking_curve().get_lines()[0].get_xdata()[-1] == curve.get_xdata()[-1]
     assert "coupling_force_map.png" not in plotting.render_run_figures(result)
     text = (
         'name = "c12"\ninitial_speed = "160 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
