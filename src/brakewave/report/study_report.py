@@ -114,7 +114,7 @@ def histogram_chart(frame: pd.DataFrame, metric: str, bins: int = 30) -> str:
 def sensitivity_chart(frame: pd.DataFrame, metric: str, params: list[str]) -> str:
     """Spearman rank correlation of each numeric parameter ``params`` with ``metric``, and
     the correlation ratio η of each factor without an order (grey, labelled "(η)")."""
-    from brakewave.studies.analysis import factor_sensitivity
+    from brakewave.studies.analysis import factor_sensitivity, noise_level
 
     ranks = frame[[*params, metric]].rank()
     rho = [float(ranks[p].corr(ranks[metric])) for p in params]
@@ -130,7 +130,12 @@ def sensitivity_chart(frame: pd.DataFrame, metric: str, params: list[str]) -> st
         limit=1.0,
         colours=[None] * len(params) + [_FACTOR] * len(eta),
     )
-    caption = f"Rank correlation of every varied parameter with the {METRICS[metric][0]}."
+    count = int(np.isfinite(frame[metric].to_numpy(dtype=float, na_value=np.nan)).sum())
+    caption = (
+        f"Rank correlation of every varied parameter with the {METRICS[metric][0]}; over "
+        f"{count:,} variants |ρ| below {noise_level(count):.2f} is what chance alone gives "
+        "(95 %)."
+    )
     if eta:
         caption += (
             " Grey: the correlation ratio η of a factor without an order (0: no influence on"

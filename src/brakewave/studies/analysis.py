@@ -45,6 +45,7 @@ __all__ = [
     "factor_columns",
     "factor_sensitivity",
     "histograms_figure",
+    "noise_level",
     "parameter_columns",
     "render_analysis",
     "scatter_figure",
@@ -243,16 +244,28 @@ def strongest(
     return _ranked(numeric, factors, top)[::-1]
 
 
+def noise_level(count: int) -> float:
+    """|ρ| below which a rank correlation over ``count`` variants cannot be told from none
+    at the 95 % level: 1.96/√(count − 1) (the large-sample standard error of Spearman's ρ
+    under independence, 1/√(n − 1); Kendall & Stuart, *The Advanced Theory of Statistics*,
+    vol. 2, §31.19). 1 for fewer than 3 variants."""
+    return 1.0 if count < 3 else min(1.0, 1.96 / math.sqrt(count - 1))
+
+
 def tornado_figure(
     sensitivities: Mapping[str, Mapping[str, float]],
     top: int = 12,
     factors: Mapping[str, Mapping[str, float]] | None = None,
+    counts: Mapping[str, int] | None = None,
 ) -> Any:
     """Horizontal bars of the rank correlations ρ (and of the factors' correlation ratios η,
-    grey, labelled "(η)"), largest magnitude on top, per metric."""
+    grey, labelled "(η)"), largest magnitude on top, one panel per metric titled with it.
+    With ``counts`` (variants with a value of each metric) a shaded band marks the |ρ| that
+    chance alone gives (:func:`noise_level`)."""
     from matplotlib.figure import Figure
 
     factors = factors or {}
+    counts = counts or {}
     metrics = list(dict.fromkeys([*sensitivities, *factors]))
     figure = Figure(figsize=(6 * max(len(metrics), 1), 0.35 * top + 1.5), layout="constrained")
     for axes, metric in zip(
@@ -269,8 +282,12 @@ def tornado_figure(
         axes.set_yticks(range(len(values)), names, fontsize=7)
         axes.set_xlim(-1.0, 1.0)
         axes.axvline(0.0, color="black", linewidth=0.8)
-        label = "rank correlation ρ" + (", correlation ratio η" if factors.get(metric) else "")
-        axes.set_xlabel(f"{label} with {metric} [-]")
+        if metric in counts:
+            level = noise_level(counts[metric])
+            axes.axvspan(-level, level, color="#fdf0c2", zorder=0, label="|ρ| of chance (95 %)")
+            axes.legend(fontsize="x-small", loc="lower right")
+        axes.set_title(metric, fontsize="medium")
+        axes.set_xlabel("ρ, or η (grey) of a factor [-]" if factors.get(metric) else "ρ [-]")
     return figure
 
 
@@ -361,7 +378,10 @@ def render_analysis(table: pd.DataFrame, study: Any) -> dict[str, bytes]:
     payloads["histograms.png"] = _png(histograms_figure(table, study.limits))
     numeric, factors = content["sensitivity"], content["factor_sensitivity"]
     if any(numeric.values()) or any(factors.values()):
-        payloads["tornado.png"] = _png(tornado_figure(numeric, factors=factors))
+        counts = {
+            m: content["metrics"][m].get("count", 0) for m in numeric if m in content["metrics"]
+        }
+        payloads["tornado.png"] = _png(tornado_figure(numeric, factors=factors, counts=counts))
         units = _units_of(list(table.columns), parameter_units(study))
         payloads["scatter.png"] = _png(scatter_figure(table, numeric, units, factors))
     return payloads

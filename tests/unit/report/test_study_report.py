@@ -115,3 +115,9 @@ def test_a_factor_without_an_order_is_shown_with_its_correlation_ratio() -> None
     )
     html = render_study_report(only, {"name": "s"})
     assert "No varied" not in html and "composition (η): 1.000" in html
+
+
+def test_the_sensitivity_caption_gives_the_level_of_chance() -> None:
+    html = render_study_report(_table(400), {"name": "s"})
+    caption = html.split('data-chart="sens-stopping_distance"')[1].split("</figcaption>")[0]
+    assert "over 400 variants |ρ| below 0.10 is what chance alone gives" in caption

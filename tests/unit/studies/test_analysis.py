@@ -223,3 +223,23 @@ def test_factors_appear_in_the_summary_and_the_figures() -> None:
     assert compression.get_xlabel() == "brake_position"
     offsets = compression.collections[0].get_offsets()
     assert np.all(np.abs(offsets[:, 0] - np.round(offsets[:, 0])) <= 0.3)
+
+
+def test_the_tornado_shades_what_chance_alone_gives() -> None:
+    """With 40 variants |ρ| up to 0.31 is noise: the bars inside the band were read as
+    influences. The band is 1.96/√(N − 1); each panel is titled with its metric (the long
+    axis label was cut off)."""
+    from brakewave.studies.analysis import noise_level, tornado_figure
+
+    assert noise_level(40) == pytest.approx(1.96 / np.sqrt(39))
+    assert noise_level(2) == 1.0
+    figure = tornado_figure(
+        {"stopping_distance": {"a": 0.2, "b": -0.6}, "max_compression": {"a": 0.1}},
+        counts={"stopping_distance": 40, "max_compression": 40},
+    )
+    first = figure.axes[0]
+    band = [p for p in first.patches if p.get_label() == "|ρ| of chance (95 %)"]
+    assert len(band) == 1
+    left, width = band[0].get_x(), band[0].get_width()
+    assert (left, left + width) == pytest.approx((-noise_level(40), noise_level(40)))
+    assert [a.get_title() for a in figure.axes] == ["stopping_distance", "max_compression"]
