@@ -204,19 +204,37 @@ def _png(figure: Any) -> bytes:
 
 
 def histograms_figure(table: pd.DataFrame, limits: Mapping[str, float]) -> Any:
-    """Histograms of the main metrics, the limits as vertical lines."""
+    """Histograms of the main metrics, the limits as vertical lines; with several
+    compositions stacked by composition (each its own population)."""
     from matplotlib.figure import Figure
 
     metrics = [m for m in _PLOTTED if m in table]
     figure = Figure(figsize=(4 * len(metrics), 3.2), layout="constrained")
+    groups = (
+        list(table.groupby("composition", sort=False))
+        if "composition" in table and table["composition"].nunique() > 1
+        else []
+    )
     for axes, metric in zip(
         figure.subplots(1, len(metrics), squeeze=False)[0], metrics, strict=True
     ):
         label, scale = _DISPLAY[metric]
-        axes.hist(_finite(table[metric]) / scale, bins="auto", color="tab:blue", alpha=0.8)
+        values = _finite(table[metric]) / scale
+        bins = np.histogram_bin_edges(values, bins="auto") if values.size else 10
+        if groups:  # stacked by composition: one population each, as in the scatter plots
+            axes.hist(
+                [_finite(rows[metric]) / scale for _, rows in groups],
+                bins=bins,
+                stacked=True,
+                alpha=0.8,
+                label=[str(name) for name, _ in groups],
+            )
+        else:
+            axes.hist(values, bins=bins, color="tab:blue", alpha=0.8)
         if metric in limits:
             axes.axvline(limits[metric] / scale, color="tab:red", linestyle="--", label="limit")
-            axes.legend()
+        if metric in limits or groups:
+            axes.legend(fontsize="small", title="composition" if groups else None)
         axes.set_xlabel(label)
         axes.set_ylabel("variants [-]")
     return figure

@@ -243,3 +243,18 @@ def test_the_tornado_shades_what_chance_alone_gives() -> None:
     left, width = band[0].get_x(), band[0].get_width()
     assert (left, left + width) == pytest.approx((-noise_level(40), noise_level(40)))
     assert [a.get_title() for a in figure.axes] == ["stopping_distance", "max_compression"]
+
+
+def test_histograms_stack_the_compositions(table) -> None:
+    """Two compositions pooled into one histogram looked bimodal with nothing to say why."""
+    from brakewave.studies.analysis import histograms_figure
+
+    mixed = table.assign(composition=np.where(table["variant"] < 50, "coaches", "loco-front"))
+    axes = {a.get_xlabel(): a for a in histograms_figure(mixed, {}).axes}
+    distance = axes["stopping distance [m]"]
+    legend = [t.get_text() for t in distance.get_legend().get_texts()]
+    assert legend == ["coaches", "loco-front"]
+    heights = sum(p.get_height() for p in distance.patches)
+    assert heights == pytest.approx(101)  # every variant counted once, stacked
+    plain = {a.get_xlabel(): a for a in histograms_figure(table, {}).axes}
+    assert plain["stopping distance [m]"].get_legend() is None
