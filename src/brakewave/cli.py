@@ -655,7 +655,8 @@ def compare(
     tolerance: ToleranceOption = None,
     report: ReportOption = False,
 ) -> None:
-    """Simulate several scenarios and compare their peak coupling forces along the train."""
+    """Simulate several scenarios and compare their peak coupling forces along the train and
+    their braking curves."""
     from brakewave.io.results_files import render_comparison
 
     if len(scenarios) < 2:
@@ -667,6 +668,9 @@ def compare(
     payloads = render_comparison(results, labels)
     payloads["comparison_peaks.png"] = _figures(
         lambda p: p.render_comparison_figure(results, labels)
+    )
+    payloads["comparison_braking_curves.png"] = _figures(
+        lambda p: p.render_comparison_braking_curves(results, labels)
     )
     if report:
         from brakewave.report import render_comparison_report, report_payload

@@ -36,6 +36,7 @@ __all__ = [
     "plot_coupling_forces_onset",
     "plot_peak_forces",
     "plot_speed",
+    "render_comparison_braking_curves",
     "render_comparison_figure",
     "render_run_figures",
     "save_comparison_figure",
@@ -474,51 +475,56 @@ def plot_brake_cylinder_pressure(result: Any, ax: Axes | None = None) -> Axes:
     )
 
 
-def plot_braking_curve(result: Any, ax: Axes | None = None) -> Axes:
+def plot_braking_curve(
+    results: Any, ax: Axes | None = None, labels: Sequence[str] | None = None
+) -> Axes:
     """Speed of the front vehicle against the distance it covers from the brake command: the
     braking curve, the stopping distance marked.
 
     Parameters
     ----------
-    result : Result
-        A simulation result; uses ``position`` [m] and ``speed`` [m/s] of vehicle 1 and
-        ``metrics.stopping_distance`` [m].
+    results : Result or sequence of Result
+        One result, or several to compare; uses ``position`` [m] and ``speed`` [m/s] of
+        vehicle 1 and ``metrics.stopping_distance`` [m].
     ax : Axes, optional
         Axes to draw on; a new figure when omitted.
+    labels : sequence of str, optional
+        One label per result; the scenario names when omitted.
 
     Returns
     -------
     Axes
         The axes drawn on, speed [km/h] against distance [m].
     """
-    time = np.asarray(result.time, dtype=float)
-    position = np.asarray(result.position, dtype=float)[:, 0]
-    speed = np.asarray(result.speed, dtype=float)[:, 0] / METRE_PER_SECOND_PER_KM_PER_HOUR
-    command = float(getattr(result.scenario.brake_command, "start_time", 0.0))
-    start = max(int(np.searchsorted(time, command, side="right")) - 1, 0)
-    origin = float(np.interp(command, time, position))
+    runs = _as_sequence(results)
+    names = [_scenario_name(r) for r in runs] if labels is None else list(labels)
+    if len(names) != len(runs):
+        raise ValueError(f"got {len(names)} labels for {len(runs)} results")
     ax = _new_axes(ax)
-    ax.plot(position[start:] - origin, speed[start:], color=COMPRESSION_COLOUR, label="vehicle 1")
-    stop = getattr(result.metrics, "stopping_distance", float("nan"))
-    if np.isfinite(stop):
-        ax.axvline(stop, color="0.3", linestyle="--", linewidth=0.9)
-        ax.annotate(
-            f" stopping distance {stop:,.1f} m",
-            (stop, 0.95),
-            xycoords=("data", "axes fraction"),
-            ha="right",
-            va="top",
-            fontsize="small",
-        )
+    colours = [COMPRESSION_COLOUR] if len(runs) == 1 else _colours(len(runs))
+    for result, name, colour in zip(runs, names, colours, strict=True):
+        time = np.asarray(result.time, dtype=float)
+        position = np.asarray(result.position, dtype=float)[:, 0]
+        speed = np.asarray(result.speed, dtype=float)[:, 0] / METRE_PER_SECOND_PER_KM_PER_HOUR
+        command = float(getattr(result.scenario.brake_command, "start_time", 0.0))
+        start = max(int(np.searchsorted(time, command, side="right")) - 1, 0)
+        origin = float(np.interp(command, time, position))
+        stop = getattr(result.metrics, "stopping_distance", float("nan"))
+        shown = f"{name}: {stop:,.1f} m" if np.isfinite(stop) else f"{name}: not stopped"
+        ax.plot(position[start:] - origin, speed[start:], color=colour, label=shown)
+        if np.isfinite(stop):
+            ax.axvline(stop, color=colour, linestyle="--", linewidth=0.9)
     ax.set_xlim(left=0.0)
     ax.set_ylim(bottom=0.0)
-    return _finish(
+    subject = " vs ".join(names) if len(names) <= 2 else f"{len(names)} scenarios"
+    ax = _finish(
         ax,
-        f"Braking curve: {_scenario_name(result)}",
-        "distance from the brake command [m]",
-        "speed [km/h]",
-        0,
+        f"Braking curve: {subject}",
+        "distance from the brake command [m] (dashed: stopping distance)",
+        "speed [km/h] (front vehicle)",
+        len(runs),
     )
+    return ax
 
 
 def plot_coupling_force_map(result: Any, ax: Axes | None = None) -> Axes:
@@ -715,6 +721,11 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
 def render_comparison_figure(results: Sequence[Any], labels: Sequence[str] | None) -> bytes:
     """Render the peak-force comparison of several results to PNG bytes."""
     return _png_bytes(plot_peak_forces(results, ax=_file_axes(), labels=labels))
+
+
+def render_comparison_braking_curves(results: Sequence[Any], labels: Sequence[str] | None) -> bytes:
+    """Render the braking curves of several results in one figure to PNG bytes."""
+    return _png_bytes(plot_braking_curve(results, ax=_file_axes(), labels=labels))
 
 
 def save_run_figures(result: Any, directory: str | Path) -> list[Path]:

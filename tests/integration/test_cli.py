@@ -113,6 +113,7 @@ def test_compare_two_cases(runner, tmp_path) -> None:
     table = pd.read_csv(tmp_path / "cmp" / "comparison.csv")
     assert table.groupby("scenario").size().to_dict() == {"coaches-10x30t": 9, "loco120-9x30t": 9}
     assert (tmp_path / "cmp" / "comparison_peaks.png").stat().st_size > 0
+    assert (tmp_path / "cmp" / "comparison_braking_curves.png").stat().st_size > 0
     assert "loco120-9x30t" in outcome.stdout
 
 

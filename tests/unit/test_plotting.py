@@ -323,7 +323,7 @@ def test_braking_curve_and_force_map() -> None:
     assert curve.get_xdata()[0] == pytest.approx(0.0)
     assert curve.get_xdata()[-1] == pytest.approx(result.metrics.stopping_distance, rel=1e-9)
     assert curve.get_ydata()[0] == pytest.approx(250.0) and curve.get_ydata()[-1] == 0.0
-    assert "stopping distance 1,885.9 m" in ax.texts[0].get_text()
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["coaches-10x30t: 1,885.9 m"]
     assert result.plot_braking_curve().get_lines()[0].get_xdata()[-1] == curve.get_xdata()[-1]
     assert "coupling_force_map.png" not in plotting.render_run_figures(result)
     text = (
@@ -345,3 +345,17 @@ def test_the_wsp_cylinder_pressure_says_the_wsp_acts_on_the_force() -> None:
     result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t-wsp"))
     title = plotting.plot_brake_cylinder_pressure(result).get_title()
     assert "WSP acts on the force" in title
+
+
+def test_compare_overlays_the_braking_curves(tmp_path) -> None:
+    import brakewave
+
+    runs = [
+        brakewave.simulate(brakewave.load_scenario(c)) for c in ("coaches-10x30t", "loco120-9x30t")
+    ]
+    ax = plotting.plot_braking_curve(runs, labels=["a", "b"])
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == [
+        f"{k}: {r.metrics.stopping_distance:,.1f} m" for k, r in zip("ab", runs, strict=True)
+    ]
+    assert plotting.render_comparison_braking_curves(runs, None).startswith(PNG_SIGNATURE)
