@@ -141,12 +141,41 @@ def _where(summary: dict[str, Any], name: str) -> str:
     return "" if j is None else f"coupling {j} at {fmt(t, '.2f')} s"
 
 
+MAX_COUPLING_LINES = 30
+"""A longer train's force charts draw only its most loaded couplings (:func:`shown_couplings`):
+two hundred lines and toggles told nothing apart and made a 10 MB page."""
+
+
+def shown_couplings(data: RunData) -> list[int]:
+    """Indices of the couplings drawn: all of them up to :data:`MAX_COUPLING_LINES`, else
+    the five with the largest compression peaks, the five with the largest tension peaks and
+    the first and last, front to rear."""
+    n = data.coupling_force.shape[1]
+    if n <= MAX_COUPLING_LINES:
+        return list(range(n))
+    chosen = {0, n - 1}
+    chosen.update(int(j) for j in np.argsort(-data.max_compression, kind="stable")[:5])
+    chosen.update(int(j) for j in np.argsort(-data.max_tension, kind="stable")[:5])
+    return sorted(chosen)
+
+
+def shown_vehicles(n: int) -> list[int]:
+    """Indices of the vehicles drawn in the per-vehicle charts: all up to
+    :data:`MAX_COUPLING_LINES`, else twelve spread evenly from the front to the rear."""
+    if n <= MAX_COUPLING_LINES:
+        return list(range(n))
+    return sorted({int(k) for k in np.rint(np.linspace(0, n - 1, 12))})
+
+
 def coupling_series(data: RunData) -> list[Series]:
-    """One series per coupling: force [kN] against time [s]."""
+    """One series per coupling drawn (:func:`shown_couplings`): force [kN] against time [s]."""
+    shown = shown_couplings(data)
     colours = palette(data.coupling_force.shape[1])
     return [
-        Series(f"c{j + 1}", f"coupling {j + 1}", data.time, data.coupling_force[:, j] / KN, c)
-        for j, c in enumerate(colours)
+        Series(
+            f"c{j + 1}", f"coupling {j + 1}", data.time, data.coupling_force[:, j] / KN, colours[j]
+        )
+        for j in shown
     ]
 
 
@@ -179,9 +208,17 @@ def coupling_section(data: RunData) -> str:
             "come to rest).",
         )
     )
+    n = data.coupling_force.shape[1]
+    which = "every coupling"
+    if len(series) < n:
+        which = (
+            f"{len(series)} of the {n} couplings (the first and the last, and those with the "
+            "five largest compression and tension peaks; every one is in couplings.csv and on "
+            "the peaks chart below)"
+        )
     return (
         '<section id="coupling-forces" data-toggle-scope><h2>Coupling forces</h2>'
-        '<p class="lead">Force in every coupling against time; click a coupling to hide or '
+        f'<p class="lead">Force in {esc(which)} against time; click a coupling to hide or '
         f"show it.</p>{body}</section>"
     )
 
@@ -234,8 +271,8 @@ def motion_figures(data: RunData) -> str:
     """Speed of every vehicle [km/h] and distance of the front vehicle [m] against time."""
     colours = palette(data.n_vehicles)
     speed = [
-        Series(f"v{i + 1}", f"vehicle {i + 1}", data.time, data.speed[:, i] * KMH, c)
-        for i, c in enumerate(colours)
+        Series(f"v{i + 1}", f"vehicle {i + 1}", data.time, data.speed[:, i] * KMH, colours[i])
+        for i in shown_vehicles(data.n_vehicles)
     ]
     start = data.position[0, 0]
     distance = [
@@ -301,8 +338,8 @@ def brake_force_section(data: RunData) -> list[str]:
         return []
     colours = palette(data.n_vehicles)
     force = [
-        Series(f"b{i + 1}", f"vehicle {i + 1}", data.time, data.brake_force[:, i] / KN, c)
-        for i, c in enumerate(colours)
+        Series(f"b{i + 1}", f"vehicle {i + 1}", data.time, data.brake_force[:, i] / KN, colours[i])
+        for i in shown_vehicles(data.n_vehicles)
     ]
     svg = line_chart(
         force,

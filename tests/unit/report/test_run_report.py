@@ -133,3 +133,29 @@ def test_a_run_that_did_not_come_to_rest_is_not_captioned_to_standstill() -> Non
     assert "The whole run, to 5 s (the train had not come to rest)." in page
     assert "to standstill" not in page
     assert "The whole run, to standstill." in render_run_report(bw.simulate("coaches-10x30t"))
+
+
+def test_a_long_train_draws_its_most_loaded_couplings_and_some_vehicles() -> None:
+    """Two hundred lines and toggles per chart told nothing apart and made a 10 MB page: a
+    train of more than 30 couplings draws the first and last and those with the five largest
+    compression and tension peaks; the per-vehicle charts twelve vehicles front to rear."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from brakewave.report.run_report import shown_couplings, shown_vehicles
+
+    n = 60
+    compression = np.zeros(n - 1)
+    compression[[10, 20, 30, 40, 50]] = [5, 4, 3, 2, 1]
+    compression[5] = 0.5
+    tension = np.zeros(n - 1)
+    tension[[11, 21, 31, 41, 51]] = 1.0
+    data = SimpleNamespace(
+        coupling_force=np.zeros((3, n - 1)), max_compression=compression, max_tension=tension
+    )
+    assert shown_couplings(data) == [0, 10, 11, 20, 21, 30, 31, 40, 41, 50, 51, 58]
+    assert shown_vehicles(n) == sorted(shown_vehicles(n)) and len(shown_vehicles(n)) == 12
+    assert shown_vehicles(n)[0] == 0 and shown_vehicles(n)[-1] == n - 1
+    small = SimpleNamespace(coupling_force=np.zeros((3, 9)), max_compression=np.ones(9))
+    assert shown_couplings(small) == list(range(9)) and shown_vehicles(10) == list(range(10))
