@@ -34,6 +34,7 @@ from rich.table import Table
 from typer.core import TyperGroup
 
 from brakewave.commands import output_path
+from brakewave.figures import FIGURE_GROUPS
 
 try:  # typer >= 0.24 vendors click; its errors derive from TyperException
     from typer import TyperException as _CliError
@@ -456,7 +457,7 @@ def _warn_stale(directory: Path, payloads: dict[str, bytes]) -> None:
             f"note: {directory / REPORT_FILE} is from an earlier run (this run wrote no "
             "report; add --report to replace it)"
         )
-    figures = [name for group in _FIGURE_GROUPS for name in group]
+    figures = [name for group in FIGURE_GROUPS for name in group]
     stale = [f for f in figures if f not in payloads and (directory / f).exists()]
     if stale:
         stderr.print(
@@ -464,24 +465,6 @@ def _warn_stale(directory: Path, payloads: dict[str, bytes]) -> None:
             "an earlier run (this run has nothing to draw there)",
             markup=False,
         )
-
-
-_FIGURE_GROUPS = (
-    (
-        "coupling_forces.png",
-        "coupling_forces_onset.png",
-        "coupling_force_map.png",
-        "peak_forces.png",
-    ),
-    (
-        "speed.png",
-        "brake_cylinder_pressure.png",
-        "brake_forces.png",
-        "adhesion.png",
-        "braking_curve.png",
-    ),
-)
-"""The run's figures in two groups of about equal drawing time, one per forked process."""
 
 
 def _render(result: Any, figures: _FigureProcesses | None = None) -> dict[str, bytes]:
@@ -501,7 +484,7 @@ def _render(result: Any, figures: _FigureProcesses | None = None) -> dict[str, b
 
 
 class _FigureProcesses:
-    """Processes forked to draw a run's figures, one per group of :data:`_FIGURE_GROUPS`:
+    """Processes forked to draw a run's figures, one per group of :data:`FIGURE_GROUPS`:
     each imports matplotlib and the plotting module at once, waits for the result
     (:meth:`start`), draws its group and sends the PNGs back (:meth:`collect`)."""
 
@@ -573,7 +556,7 @@ def _figure_processes() -> Iterator[_FigureProcesses | None]:
     if "fork" not in multiprocessing.get_all_start_methods() or threading.active_count() > 1:
         yield None
         return
-    processes = _FigureProcesses(multiprocessing.get_context("fork"), _FIGURE_GROUPS)
+    processes = _FigureProcesses(multiprocessing.get_context("fork"), FIGURE_GROUPS)
     try:
         yield processes
     finally:

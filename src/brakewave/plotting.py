@@ -25,6 +25,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from brakewave.figures import RUN_FIGURES
+
 __all__ = [
     "RUN_FIGURES",
     "plot_adhesion",
@@ -658,20 +660,6 @@ def _png_bytes(ax: Axes) -> bytes:
     buffer = io.BytesIO()
     ax.get_figure().savefig(buffer, format="png")
     return buffer.getvalue()
-
-
-RUN_FIGURES = (
-    "coupling_forces.png",
-    "coupling_forces_onset.png",
-    "coupling_force_map.png",
-    "peak_forces.png",
-    "speed.png",
-    "brake_cylinder_pressure.png",
-    "brake_forces.png",
-    "adhesion.png",
-    "braking_curve.png",
-)
-"""The figures of one run, in the order :func:`render_run_figures` gives them."""
 
 
 def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[str, bytes]:
