@@ -21,7 +21,7 @@ from brakewave.scenario import Scenario
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["COLUMN_UNITS", "WET_RAIL_ADHESION", "Result", "SolverStats", "run_notes"]
+__all__ = ["COLUMN_UNITS", "WET_RAIL_ADHESION", "Result", "SolverStats", "ranges", "run_notes"]
 
 COLUMN_UNITS = {
     "time": "s",
