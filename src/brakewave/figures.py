@@ -15,11 +15,12 @@ RUN_FIGURES = (
     "brake_cylinder_pressure.png",
     "brake_forces.png",
     "adhesion.png",
+    "acceleration.png",
     "braking_curve.png",
 )
 """The figures of one run, in the order :func:`brakewave.plotting.render_run_figures` gives
 them (each drawn only where it applies)."""
 
-FIGURE_GROUPS = (RUN_FIGURES[:4], RUN_FIGURES[4:])
+FIGURE_GROUPS = (RUN_FIGURES[:5], RUN_FIGURES[5:])
 """The run's figures in two groups of about equal drawing time, one per forked process of
 ``brakewave run``; each a run of :data:`RUN_FIGURES`, so the files come in its order."""

@@ -29,6 +29,7 @@ from brakewave.figures import RUN_FIGURES
 
 __all__ = [
     "RUN_FIGURES",
+    "plot_acceleration",
     "plot_adhesion",
     "plot_brake_cylinder_pressure",
     "plot_brake_forces",
@@ -447,6 +448,41 @@ def plot_speed(result: Any, ax: Axes | None = None) -> Axes:
     return _plot_per_vehicle(result, ax, speed, "Speed", "speed [km/h]")
 
 
+def plot_acceleration(result: Any, ax: Axes | None = None) -> Axes:
+    """Acceleration of every vehicle against time (braking negative): the deceleration the
+    passengers feel and its jerks, with the train's largest deceleration marked.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``time`` [s], ``acceleration`` [m/s²] and
+        ``metrics.max_deceleration`` [m/s²] (per vehicle, from the output samples).
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, acceleration [m/s²] against time [s].
+    """
+    acceleration = np.asarray(result.acceleration, dtype=float)
+    ax = _plot_per_vehicle(
+        result, ax, acceleration, "Acceleration", "acceleration [m/s²] (braking −)"
+    )
+    largest = np.asarray(getattr(result.metrics, "max_deceleration", []), dtype=float)
+    if largest.size and np.isfinite(largest).any():
+        i = int(np.nanargmax(largest))
+        ax.axhline(-largest[i], color="0.3", linestyle=":", linewidth=0.9)
+        ax.annotate(
+            f"max deceleration {largest[i]:.2f} m/s² (vehicle {i + 1})",
+            (0.01, -largest[i]),
+            xycoords=("axes fraction", "data"),
+            va="top",
+            fontsize="small",
+        )
+    return ax
+
+
 def plot_brake_cylinder_pressure(result: Any, ax: Axes | None = None) -> Axes:
     """Brake cylinder pressure of every vehicle against time: the braking wave.
 
@@ -688,6 +724,8 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
         "speed.png": plot_speed,
         "brake_cylinder_pressure.png": plot_brake_cylinder_pressure,
     }
+    if getattr(result, "acceleration", None) is not None:
+        plots["acceleration.png"] = plot_acceleration
     if not _onset_is_short(result):  # the whole run's figure shows it as well
         del plots["coupling_forces_onset.png"]
     if np.shape(result.coupling_force)[1] > MAX_LEGEND_LINES:  # lines no longer told apart

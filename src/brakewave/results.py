@@ -294,6 +294,12 @@ class Result:
 
         return plot_coupling_force_map(self, ax=ax)
 
+    def plot_acceleration(self, ax=None):
+        """Acceleration of every vehicle against time, the largest deceleration marked."""
+        from brakewave.plotting import plot_acceleration
+
+        return plot_acceleration(self, ax=ax)
+
     def plot_braking_curve(self, ax=None):
         """Speed of the front vehicle against the distance from the brake command."""
         from brakewave.plotting import plot_braking_curve

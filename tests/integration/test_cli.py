@@ -33,6 +33,7 @@ RUN_FILES = {
     "brake_cylinder_pressure.png",
     "brake_forces.png",
     "braking_curve.png",
+    "acceleration.png",
 }
 CASES = ("coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-9x50t")
 
@@ -383,7 +384,7 @@ print("same", len(serial))
 """
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["same", "13"]
+    assert done.stdout.split() == ["same", "14"]
 
 
 def test_a_single_vehicle_has_no_coupling_numbers_in_compare(runner, tmp_path) -> None:

@@ -359,3 +359,16 @@ def test_compare_overlays_the_braking_curves(tmp_path) -> None:
         f"{k}: {r.metrics.stopping_distance:,.1f} m" for k, r in zip("ab", runs, strict=True)
     ]
     assert plotting.render_comparison_braking_curves(runs, None).startswith(PNG_SIGNATURE)
+
+
+def test_acceleration_figure_marks_the_largest_deceleration() -> None:
+    import brakewave
+
+    result = brakewave.simulate(brakewave.load_scenario("loco120-9x30t"))
+    ax = plotting.plot_acceleration(result)
+    i = int(np.argmax(result.metrics.max_deceleration))
+    assert ax.texts[0].get_text() == (
+        f"max deceleration {result.metrics.max_deceleration[i]:.2f} m/s² (vehicle {i + 1})"
+    )
+    assert_array_equal(ax.get_lines()[0].get_ydata(), result.acceleration[:, 0])
+    assert result.plot_acceleration().get_title() == "Acceleration: loco120-9x30t"
