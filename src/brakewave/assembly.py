@@ -7,6 +7,7 @@ next to the force laws that read them (:mod:`brakewave.physics.motion`,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -166,14 +167,19 @@ def _targets(vehicle: Vehicle, emergency: float, service: float, schedule) -> li
     The brake-pipe reduction is followed through the steps: a service step with a ``rate``
     drops the pipe gradually from the reduction the steps before it left, and the cylinder
     follows that drop (a gradual target); one slower than the insensitivity limit does not
-    brake, though the pipe still drops."""
+    brake, though the pipe still drops.
+
+    A command that a later one overtakes on its way down the pipe never reaches the vehicle:
+    an emergency (250 m/s) given just after a release (180 m/s) vents the pipe ahead of the
+    release's front, so that release arrives nowhere the emergency has already reached (it
+    used to arrive after it and release the brakes for good)."""
     d = vehicle.distributor
     p_max = max_pressure(d, vehicle.mass_total)
 
     def level(reduction: float) -> float:
         return service_target(reduction, p_max, d.full_service_reduction, d.minimum_reduction)
 
-    targets = []
+    targets: list[Target] = []
     for step, now in zip(schedule, pipe_reductions(schedule), strict=True):
         delay = emergency if step.action == "emergency" else service
         arrival = step.time + delay + d.sensitivity_delay
@@ -194,7 +200,19 @@ def _targets(vehicle: Vehicle, emergency: float, service: float, schedule) -> li
                     onset=arrival + max(0.0, d.minimum_reduction - now) / step.rate,
                 )
             )
-    return targets
+    return _not_overtaken(targets)
+
+
+def _not_overtaken(targets: list[Target]) -> list[Target]:
+    """The commands (in the order given) that no later command reaches the vehicle before
+    or with: a later one arriving first has overtaken it in the brake pipe."""
+    kept: list[Target] = []
+    first_later = math.inf
+    for target in reversed(targets):
+        if target.time < first_later:
+            kept.append(target)
+        first_later = min(first_later, target.time)
+    return kept[::-1]
 
 
 def _scheduled_response(vehicle: Vehicle, emergency: float, service: float, schedule):

@@ -248,3 +248,26 @@ def test_a_release_is_judged_against_where_a_gradual_drop_has_got():
         BrakeCommand(kind="schedule", schedule=steps)
     steps[1]["reduction"] = "0.4 bar"
     BrakeCommand(kind="schedule", schedule=steps)
+
+
+@pytest.mark.parametrize("gap", [0.0, 0.001, 0.1, 0.3])
+def test_an_emergency_just_after_a_release_brakes_every_vehicle(gap):
+    """The emergency (250 m/s) overtakes a release (180 m/s) given just before it; the
+    release used to arrive after it at the rear vehicles and release them for good, so the
+    train never stopped (cylinders at 0.70 bar, "had not stopped at 300 s"). Now no vehicle
+    the emergency reaches first is released, and every cylinder ends at its maximum."""
+    steps = [
+        CommandStep(time=0.0, action="service", reduction=0.5e5),
+        CommandStep(time=5.0, action="release"),
+        CommandStep(time=5.0 + gap, action="emergency"),
+    ]
+    scenario = bw.load_scenario("coaches-10x30t").updated(
+        brake_command={"kind": "schedule", "schedule": [s.model_dump() for s in steps]},
+        solver={"max_time": "300 s"},
+        initial_speed="160 km/h",
+    )
+    result = bw.simulate(scenario)
+    assert result.metrics.stopped
+    p_max = result.brake_cylinder_pressure[-1].max()
+    assert_allclose(result.brake_cylinder_pressure[-1], p_max, rtol=1e-12)
+    assert 880.0 < result.metrics.stopping_distance < 1000.0
