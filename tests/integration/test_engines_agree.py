@@ -80,3 +80,33 @@ def test_every_packaged_case_agrees(case):
     scale = max(ref.max_compression.max(), ref.max_tension.max(), 1.0)
     assert_allclose(fast.max_compression, ref.max_compression, rtol=0, atol=5e-3 * scale)
     assert_allclose(fast.max_tension, ref.max_tension, rtol=0, atol=5e-3 * scale)
+
+
+def test_the_reference_engine_survives_a_reversal_its_dense_output_does_not_show():
+    """Three unbraked coaches stopped by a huge quadratic resistance: a coupling's rate
+    changed sign between two accepted steps but not on the dense output at their ends, and
+    the scipy engine died in brentq ("f(a) and f(b) must have different signs")."""
+    from brakewave.io.scenario_file import parse_scenario
+
+    text = """
+name = "resisted"
+initial_speed = "30 km/h"
+[solver]
+max_time = "100 s"
+[vehicles.c]
+extends = "coach-26m-disc"
+brake = "none"
+[vehicles.c.resistance]
+law = "davis"
+a = 0
+b = 0
+c = 1000
+headwind = 30
+[[train]]
+vehicle = "c"
+count = 3
+"""
+    scenario = parse_scenario(text, file="resisted.toml")
+    fast, ref = bw.simulate(scenario), bw.simulate(scenario, engine="scipy")
+    assert ref.metrics.stopped and fast.metrics.stopped
+    assert_allclose(ref.metrics.stopping_distance, fast.metrics.stopping_distance, rtol=5e-3)

@@ -110,7 +110,13 @@ def _interior_peaks(sol, n, cpl, peaks) -> None:
             state = sol.sol(t)
             return state[n + j + 1] - state[n + j]
 
-        when = brentq(rate, sol.t[k], sol.t[k + 1], xtol=1e-12)
+        a, b = sol.t[k], sol.t[k + 1]
+        ends = rate(a), rate(b)
+        if ends[0] * ends[1] > 0.0:
+            # the dense output's ends differ from the steps' states by rounding (or a segment
+            # joins at a stop event): no reversal on it, and the step ends hold the peaks
+            continue
+        when = a if ends[0] == 0.0 else b if ends[1] == 0.0 else brentq(rate, a, b, xtol=1e-12)
         state = sol.sol(when)
         record_peak(peaks, j, coupling_force(state[1 + j], 0.0, state[2 * n + j], cpl, j), when)
         record_deflection(peaks, j, state[1 + j])
