@@ -65,16 +65,19 @@ class Adhesion(Component):
     )
     correlation_time: Time = Field(
         1.0,
-        gt=0.0,
+        ge=0.05,
         le=600.0,
-        description="Correlation time of a fluctuation per vehicle [s]; choice.",
+        description="Correlation time of a fluctuation per vehicle [s]; choice. At least "
+        "0.05 s: the field is sampled every quarter of it, and a fluctuation faster than the "
+        "WSP's dump (0.2 s) means nothing to the brake (1e-4 s took 113 s for 10 coaches).",
     )
     correlation_distance: Length | None = Field(
         None,
-        gt=0.0,
+        ge=1.0,
         le=10_000.0,
         description="Correlation distance of a fluctuation along the track, the same for "
-        "every vehicle at the same place [m]; replaces correlation_time.",
+        "every vehicle at the same place [m]; replaces correlation_time. At least 1 m (14 ms "
+        "at 250 km/h; 0.01 m ran into the step limit).",
     )
     sections: list[AdhesionSection] = Field(
         default_factory=list,

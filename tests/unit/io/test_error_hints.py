@@ -366,3 +366,17 @@ def test_the_keys_offered_leave_out_what_the_package_sets_itself():
     with pytest.raises(ScenarioError) as info:
         bw.load_scenario("coaches-10x30t").updated(sourcefile="x")
     assert "source_file" not in str(info.value)
+
+
+def test_an_adhesion_fluctuation_faster_than_the_wsp_is_refused():
+    """A correlation time of 1e-4 s (valid then) took 113 s for ten coaches, 0.01 m of
+    correlation distance ran into the step limit: both now have a lower limit."""
+    text = adhesion().replace("mean = 0.12\n", 'mean = 0.12\ncorrelation_time = "1e-4 s"\n')
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="fast.toml")
+    assert info.value.field == "track.adhesion.correlation_time"
+    assert info.value.valid == "0.05 … 600 s"
+    text = adhesion().replace("mean = 0.12\n", 'mean = 0.12\ncorrelation_distance = "1 cm"\n')
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="fast.toml")
+    assert info.value.valid == "1 … 10000 m"
