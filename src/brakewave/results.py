@@ -357,8 +357,10 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
     """What a user should know before trusting a run's numbers, in words, from its
     ``summary()`` and scenario (so the report of a saved run shows the same as the command
     line): buffers or draw gear gone solid (their force then follows the stand-in solid
-    stiffness), and friction brakes that need more adhesion than a wet rail gives while
-    nothing limits them to it (no adhesion model, or no WSP: their wheels never slide)."""
+    stiffness); friction brakes that need more adhesion than a wet rail gives while nothing
+    limits them to it (no adhesion model, or no WSP: their wheels never slide); a tolerance
+    looser than :data:`LOOSE_TOLERANCE`; a negative stopping distance (the train rolled
+    back); an energy audit that does not close (beyond :data:`ENERGY_RESIDUAL_LIMIT`)."""
     notes = []
     for side, elements in (("compression", "buffers"), ("tension", "draw gear")):
         couplings = summary.get(f"couplings_solid_in_{side}") or []
@@ -388,7 +390,35 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             "stop later. A track [adhesion] model with wheel-slide protection limits it "
             "(docs/brake-equipment.md)"
         )
+    tolerance = (summary.get("provenance") or {}).get("tolerance")
+    if tolerance is not None and tolerance > LOOSE_TOLERANCE:
+        notes.append(
+            f"the tolerance {tolerance:g} is looser than {LOOSE_TOLERANCE:g}: peaks can be off by "
+            "several per cent, and the engines then disagree (at 1e-2 the founding case's peak "
+            "compression doubles); the default 1e-6 is within 0.05 % on every packaged case "
+            "(docs/convergence.md)"
+        )
+    distance = summary.get("stopping_distance")
+    if distance is not None and distance < 0.0:
+        notes.append(
+            f"the stopping distance is negative ({distance:,.1f} m): the train rolled back "
+            "before its brakes held it, and stopped behind where the command found it"
+        )
+    residual = summary.get("energy_residual")
+    if residual is not None and abs(residual) > ENERGY_RESIDUAL_LIMIT:
+        notes.append(
+            f"the energy audit does not close: residual {residual:.1e} of the initial kinetic "
+            "energy, where a converged run gives below 1e-6 (a train barely moving, whose "
+            "kinetic energy is smaller than the couplings' stored energy, or too loose a "
+            "tolerance; docs/model.md, the energy audit)"
+        )
     return notes
+
+
+LOOSE_TOLERANCE = 1e-5
+"""A tolerance looser than this is pointed out (:func:`run_notes`; docs/convergence.md)."""
+ENERGY_RESIDUAL_LIMIT = 1e-3
+"""An energy residual beyond this is pointed out (:func:`run_notes`)."""
 
 
 def _num(value: float) -> float | None:

@@ -228,3 +228,21 @@ def test_notes_say_what_to_know_before_trusting_the_numbers() -> None:
     notes = bw.simulate(bw.load_scenario("freight-loco-15-wagons-mixed-load")).notes()
     assert len(notes) == 1 and notes[0].startswith("the friction brakes of vehicles 2–6 need")
     assert bw.simulate(bw.load_scenario("coaches-10x30t-wsp")).notes() == []
+
+
+@pytest.mark.parametrize(
+    ("change", "tolerance", "start"),
+    [
+        ({}, 1e-2, "the tolerance 0.01 is looser than 1e-05"),
+        ({"initial_speed": "1 km/h", "track": {"gradient": 0.1}}, None, "the stopping distance "
+         "is negative"),
+        ({"initial_speed": "1e-6 m/s"}, None, "the energy audit does not close"),
+    ],
+)  # fmt: skip
+def test_notes_on_numbers_that_cannot_be_trusted_as_they_stand(change, tolerance, start):
+    """A valid but loose tolerance (peaks doubled at 1e-2), a train that rolled back (−9.1 m)
+    and a barely moving train (energy residual −3.9) gave their numbers without a word."""
+    scenario = bw.load_scenario("coaches-10x30t")
+    result = bw.simulate(scenario.updated(**change) if change else scenario, tolerance=tolerance)
+    notes = result.notes()
+    assert len(notes) == 1 and notes[0].startswith(start), notes
