@@ -19,7 +19,6 @@ matplotlib) are imported inside the commands so that ``brakewave --help`` starts
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import re
 import sys
@@ -219,63 +218,21 @@ def _failure_message(scenario: Any, error: Exception) -> str:
 
 
 def _note_not_stopped(result: Any) -> None:
-    """Say why the stopping distance and time are n/a: the train was still moving at
-    ``solver.max_time``, and, where every vehicle had stopped once, what set it moving again:
-    a later command, nothing to hold an unbraked vehicle, or brakes too weak to hold."""
-    if result.metrics.stopped:
-        return
-    scenario = result.scenario
-    limit = f"solver.max_time = {scenario.solver.max_time:g} s"
-    first_stops = result.metrics.vehicle_stopping_time
-    if not all(math.isfinite(t) for t in first_stops):
-        text = (
-            f"note: {scenario.name} had not stopped at {limit}: no stopping distance "
-            "or time (raise max_time in the [solver] table of the scenario file)"
-        )
-        stderr.print(text, markup=False, highlight=False)
-        return
-    from brakewave.assembly import assemble
+    """Say why the stopping distance and time are n/a
+    (:func:`brakewave.results.not_stopped_note`)."""
+    from brakewave.results import not_stopped_note
 
-    moving = [i + 1 for i in range(result.n_vehicles) if result.speed[-1, i] != 0.0]
-    which = f" (vehicle{'s' if len(moving) > 1 else ''} {_ranges(moving)})" if moving else ""
-    text = (
-        f"note: {scenario.name} was moving again at {limit}{which} after each of its "
-        "vehicles had stopped: no stopping distance or time. "
-    )
-    free = [
-        k
-        for k in moving
-        if scenario.train.vehicles[k - 1].brake is None
-        and (not scenario.running_resistance or _no_resistance(scenario.train.vehicles[k - 1]))
-    ]
-    if assemble(scenario).hold_until > max(first_stops):
-        text += "A later command released the brakes."
-    elif free:
-        text += (
-            f"Vehicle{'s' if len(free) > 1 else ''} {_ranges(free)} ha"
-            f"{'ve' if len(free) > 1 else 's'} neither a brake nor running resistance, so "
-            "nothing holds it at standstill and the couplings keep it rocking: switch "
-            "running_resistance on or give it a brake."
-        )
-    else:
-        text += (
-            "Their brakes (and resistance) cannot hold them against the gradient and the couplings."
-        )
-    stderr.print(text, markup=False, highlight=False)
-
-
-def _no_resistance(vehicle: Any) -> bool:
-    """Whether the vehicle's running resistance is nothing at standstill (R(0) = 0)."""
-    from brakewave.physics.resistance import resistance_coefficients
-
-    a, _, c, dv = resistance_coefficients(vehicle.resistance, vehicle.mass_total)
-    return a + c * dv * dv <= 0.0
+    text = not_stopped_note(result)
+    if text is not None:
+        stderr.print(f"note: {text}", markup=False, highlight=False)
 
 
 def _note_run(result: Any) -> None:
-    """Print the run's notes (:meth:`brakewave.results.Result.notes`): buffers gone solid,
-    brakes that need more adhesion than a wet rail gives."""
-    for text in result.notes():
+    """Print the run's notes (:func:`brakewave.results.run_notes`): buffers gone solid,
+    brakes that need more adhesion than a wet rail gives, and the like."""
+    from brakewave.results import run_notes
+
+    for text in run_notes(result.summary(), result.scenario):
         stderr.print(f"note: {result.scenario.name}: {text}", markup=False, highlight=False)
 
 

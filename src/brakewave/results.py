@@ -8,6 +8,7 @@ magnitudes.
 
 from __future__ import annotations
 
+import math
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +22,15 @@ from brakewave.scenario import Scenario
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["COLUMN_UNITS", "WET_RAIL_ADHESION", "Result", "SolverStats", "ranges", "run_notes"]
+__all__ = [
+    "COLUMN_UNITS",
+    "WET_RAIL_ADHESION",
+    "Result",
+    "SolverStats",
+    "not_stopped_note",
+    "ranges",
+    "run_notes",
+]
 
 COLUMN_UNITS = {
     "time": "s",
@@ -186,10 +195,13 @@ class Result:
         return summary
 
     def notes(self) -> list[str]:
-        """What to know before trusting the numbers, in words (:func:`run_notes`): buffers
-        gone solid, brakes that need more adhesion than a wet rail gives; empty when
-        nothing needs saying. ``brakewave run`` prints them and the report shows them."""
-        return run_notes(self.summary(), self.scenario)
+        """What to know before trusting the numbers, in words: :func:`run_notes` (buffers
+        gone solid, brakes that need more adhesion than a wet rail gives, a loose tolerance,
+        ...) and, for a train that had not stopped, why (:func:`not_stopped_note`); empty
+        when nothing needs saying. ``brakewave run`` prints them."""
+        notes = run_notes(self.summary(), self.scenario)
+        moving = not_stopped_note(self)
+        return notes if moving is None else [*notes, moving]
 
     def peaks_dataframe(self) -> pd.DataFrame:
         """Peak compression and tension of every coupling with their times: columns
@@ -413,6 +425,50 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             "tolerance; docs/model.md, the energy audit)"
         )
     return notes
+
+
+def not_stopped_note(result: Result) -> str | None:
+    """Why a run has no stopping distance and time, in words (None if the train stopped): it
+    was still moving at ``solver.max_time``, or, where every vehicle had stopped once, what
+    set it moving again: a later command, nothing to hold an unbraked vehicle, or brakes too
+    weak to hold. Starts with the scenario's name."""
+    if result.metrics.stopped:
+        return None
+    scenario = result.scenario
+    limit = f"solver.max_time = {scenario.solver.max_time:g} s"
+    first_stops = result.metrics.vehicle_stopping_time
+    if not all(math.isfinite(t) for t in first_stops):
+        return (
+            f"{scenario.name} had not stopped at {limit}: no stopping distance "
+            "or time (raise max_time in the [solver] table of the scenario file)"
+        )
+    from brakewave.assembly import assemble
+    from brakewave.physics.resistance import resistance_coefficients
+
+    def holds_nothing(vehicle: Any) -> bool:  # no brake, and R(0) = 0
+        a, _, c, dv = resistance_coefficients(vehicle.resistance, vehicle.mass_total)
+        return vehicle.brake is None and (not scenario.running_resistance or a + c * dv * dv <= 0)
+
+    moving = [i + 1 for i in range(result.n_vehicles) if result.speed[-1, i] != 0.0]
+    which = f" (vehicle{'s' if len(moving) > 1 else ''} {ranges(moving)})" if moving else ""
+    text = (
+        f"{scenario.name} was moving again at {limit}{which} after each of its "
+        "vehicles had stopped: no stopping distance or time. "
+    )
+    free = [k for k in moving if holds_nothing(scenario.train.vehicles[k - 1])]
+    if assemble(scenario).hold_until > max(first_stops):
+        return text + "A later command released the brakes."
+    if free:
+        many = len(free) > 1
+        return text + (
+            f"Vehicle{'s' if many else ''} {ranges(free)} ha{'ve' if many else 's'} neither a "
+            "brake nor running resistance, so nothing holds it at standstill and the couplings "
+            "keep it rocking: switch running_resistance on or give it a brake."
+        )
+    return (
+        text
+        + "Their brakes (and resistance) cannot hold them against the gradient and the couplings."
+    )
 
 
 LOOSE_TOLERANCE = 1e-5

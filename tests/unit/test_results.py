@@ -246,3 +246,19 @@ def test_notes_on_numbers_that_cannot_be_trusted_as_they_stand(change, tolerance
     result = bw.simulate(scenario.updated(**change) if change else scenario, tolerance=tolerance)
     notes = result.notes()
     assert len(notes) == 1 and notes[0].startswith(start), notes
+
+
+def test_notes_say_why_a_train_has_no_stopping_distance() -> None:
+    """The command line said why (an unbraked coach rocking on its couplings with nothing to
+    hold it), ``Result.notes()`` returned nothing."""
+    scenario = bw.load_scenario("coaches-10x30t")
+    vehicles = list(scenario.train.vehicles)
+    vehicles[4] = vehicles[4].model_copy(update={"brake": None})
+    train = scenario.train.model_copy(update={"vehicles": tuple(vehicles)})
+    result = bw.simulate(
+        scenario.updated(solver={"max_time": "80 s"}).model_copy(update={"train": train})
+    )
+    assert not result.metrics.stopped
+    (note,) = result.notes()
+    assert note.startswith("coaches-10x30t was moving again at solver.max_time = 80 s")
+    assert "Vehicle 5 has neither a brake nor running resistance" in note
