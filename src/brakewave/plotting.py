@@ -63,6 +63,7 @@ MAX_LEGEND_LINES = 10
 def _file_axes() -> Axes:
     """The Axes of a new, backend-free Figure, for rendering to a file."""
     figure = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
+    figure._brakewave_file = True  # fixed margins where they suffice (:func:`_fixed_margins`)
     return figure.add_subplot()
 
 
@@ -94,10 +95,30 @@ def _finish(
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
-    if 0 < legend_entries <= 30:
+    legend = 0 < legend_entries <= 30
+    if legend:
         place = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0)} if outside else {}
         ax.legend(fontsize="small", ncols=2 if legend_entries > 6 and not outside else 1, **place)
+    _fixed_margins(ax, outside and legend)
     return ax
+
+
+def _fixed_margins(ax: Axes, legend_outside: bool) -> None:
+    """A file's figure of one axes gets fixed margins instead of matplotlib's constrained
+    layout, which measured every text of the figure again at each save and took a third of
+    its drawing time (0.22 against 0.15 s a figure; ``brakewave run`` draws eight). The
+    right margin leaves room for a legend outside the axes, estimated from its longest label.
+    Figures with a colour bar, and pyplot's (a notebook's), keep the constrained layout."""
+    figure = ax.get_figure()
+    if not getattr(figure, "_brakewave_file", False) or len(figure.axes) != 1:
+        return
+    right = 0.97
+    if legend_outside:
+        labels = ax.get_legend_handles_labels()[1]
+        width = 0.065 * max((len(label) for label in labels), default=0) + 0.55  # [in]
+        right = max(0.55, 1.0 - (width + 0.1) / figure.get_figwidth())
+    figure.set_layout_engine(None)
+    figure.subplots_adjust(left=0.09, right=right, bottom=0.11, top=0.92)
 
 
 def _plot_lines(
