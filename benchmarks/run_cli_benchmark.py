@@ -51,7 +51,7 @@ PHASE_NAMES = (
     "simulate (loading the compiled kernels from the cache)",
     "tables and summary.json (pandas, pyarrow)",
     "import matplotlib",
-    "the six figures",
+    "the figures (eight for the founding case)",
 )
 
 
