@@ -412,7 +412,9 @@ def _mark_train_peaks(ax: Axes, run: Any, number, compression, tension) -> None:
 
 
 def _first_stop(run: Any) -> float:
-    """Run time [s] at which the first vehicle comes to rest (∞ if none does)."""
+    """Run time [s] at which the first vehicle comes to rest for good (the earliest of the
+    vehicles' last stops, ``metrics.vehicle_stopping_time`` after the command; ∞ if none
+    does)."""
     stops = np.asarray(getattr(run.metrics, "vehicle_stopping_time", []), dtype=float)
     stops = stops[np.isfinite(stops)]
     if stops.size == 0:
