@@ -323,6 +323,7 @@ def _summary_table(result: Any) -> Table:
         ("stopping time", _number(s["stopping_time"], ".2f"), "s"),
         ("max compression", _kilonewton(s["max_compression"]), _at_coupling(s, "compression")),
         ("max tension", _kilonewton(s["max_tension"]), _at_coupling(s, "tension")),
+        *_stroke_rows(s),
         *_adhesion_rows(result.scenario, s),
         ("energy residual", _number(s["energy_residual"], ".2e"), "-"),
         ("steps", _number(s["steps"], ","), "-"),
@@ -338,6 +339,20 @@ def _at_coupling(s: dict[str, Any], kind: str) -> str:
     """The unit of a peak row and the coupling it occurred in (none in a single vehicle)."""
     coupling = s[f"max_{kind}_coupling"]
     return "kN (no couplings)" if coupling is None else f"kN (coupling {coupling})"
+
+
+def _stroke_rows(s: dict[str, Any]) -> list[tuple[str, str, str]]:
+    """The largest share of their stroke the buffers and the draw gear used [%] (none in a
+    single vehicle): how near the couplings came to going solid."""
+    if s.get("max_buffer_stroke_used") is None:
+        return []
+    return [
+        (f"{what} stroke used", _number(s[key], ".3g", 0.01), "% (max)")
+        for what, key in (
+            ("buffer", "max_buffer_stroke_used"),
+            ("draw-gear", "max_draw_gear_stroke_used"),
+        )
+    ]
 
 
 def _adhesion_rows(scenario: Any, s: dict[str, Any]) -> list[tuple[str, str, str]]:

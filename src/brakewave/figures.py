@@ -11,6 +11,7 @@ RUN_FIGURES = (
     "coupling_forces_onset.png",
     "coupling_force_map.png",
     "peak_forces.png",
+    "coupling_travel.png",
     "speed.png",
     "brake_cylinder_pressure.png",
     "brake_forces.png",

@@ -16,7 +16,15 @@ from brakewave.physics.brakes import brake_onset_times
 from brakewave.physics.coupling import coupling_stored_energy
 from brakewave.physics.motion import vehicle_positions
 
-__all__ = ["Metrics", "brake_effective_times", "compute_metrics", "energy_audit", "onset_end"]
+__all__ = [
+    "Metrics",
+    "brake_effective_times",
+    "compute_metrics",
+    "energy_audit",
+    "onset_end",
+    "solid_couplings",
+    "stroke_used",
+]
 
 
 def onset_end(run_end: float, all_forces_equal_time: float | None) -> float:
@@ -75,6 +83,10 @@ class Metrics:
         Whether each coupling's buffers (compression) or draw gear (tension) went beyond
         their slack plus stroke, onto the solid branch of the characteristic [-]
         (:func:`solid_couplings`).
+    buffer_stroke_used, draw_gear_stroke_used : ndarray, shape (n − 1,)
+        Share of each coupling's buffer stroke (compression) and draw-gear stroke (tension)
+        used at its largest deflection, after the slack [-]: 1 at the end of stroke, above 1
+        where the elements went solid (:func:`stroke_used`).
     """
 
     stopped: bool
@@ -97,6 +109,8 @@ class Metrics:
     max_tension_deflection: np.ndarray
     solid_compression: np.ndarray
     solid_tension: np.ndarray
+    buffer_stroke_used: np.ndarray
+    draw_gear_stroke_used: np.ndarray
 
 
 def brake_effective_times(problem: Problem) -> np.ndarray:
@@ -183,6 +197,7 @@ def compute_metrics(
         stopping_time = stopping_distance = float("nan")
     max_c, max_c_t, max_t, max_t_t = _peaks(raw, coupling_force)
     compressed, stretched, solid_c, solid_t = solid_couplings(problem, raw)
+    buffer_used, draw_gear_used = stroke_used(problem, compressed, stretched)
     return Metrics(
         stopped=stopped,
         stopping_distance=stopping_distance,
@@ -204,6 +219,8 @@ def compute_metrics(
         max_tension_deflection=stretched,
         solid_compression=solid_c,
         solid_tension=solid_t,
+        buffer_stroke_used=buffer_used,
+        draw_gear_stroke_used=draw_gear_used,
     )
 
 
@@ -226,6 +243,22 @@ def solid_couplings(
     buffers = cpl[:, pc.S_SLACK] + cpl[:, pc.S_STROKE]
     draw_gear = cpl[:, pc.T_OFFSET + pc.S_SLACK] + cpl[:, pc.T_OFFSET + pc.S_STROKE]
     return compressed, stretched, compressed > buffers, stretched > draw_gear
+
+
+def stroke_used(
+    problem: Problem, compressed: np.ndarray, stretched: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Share of the buffers' and of the draw gear's stroke each coupling used [-]:
+    ``max(0, d_max − slack) / stroke`` for its largest deflection ``d_max`` in compression
+    and in tension [m] (:func:`solid_couplings`); above 1 where the elements went solid.
+    The stroke is the interface's (two buffers in series), so the share is also that of
+    each buffer's own stroke."""
+    cpl = problem.cpl[: problem.n - 1]
+    shares = []
+    for offset, deflection in ((0, compressed), (pc.T_OFFSET, stretched)):
+        travel = np.maximum(np.asarray(deflection, dtype=float) - cpl[:, offset + pc.S_SLACK], 0.0)
+        shares.append(travel / cpl[:, offset + pc.S_STROKE])
+    return shares[0], shares[1]
 
 
 def slide_events(

@@ -37,6 +37,7 @@ __all__ = [
     "plot_coupling_force_map",
     "plot_coupling_forces",
     "plot_coupling_forces_onset",
+    "plot_coupling_travel",
     "plot_peak_forces",
     "plot_speed",
     "render_comparison_braking_curves",
@@ -173,8 +174,8 @@ def plot_coupling_forces(
         Coupling number(s) to draw, 1 … n−1 from the front [-]; all of them when omitted.
     time_range : (float, float), optional
         Draw only the samples from ``t0`` to ``t1`` [s] (the force axis fits them), e.g. the
-        onset of braking, ``(0, brakewave.metrics.onset_end(...))``; the whole run when
-        omitted.
+        onset of braking, ``(0, brakewave.metrics.onset_end(...))``, with the braking phases
+        marked; the whole run when omitted.
 
     Returns
     -------
@@ -207,7 +208,9 @@ def plot_coupling_forces(
     )
     if time_range is not None:
         ax.set_xlim(t0, t1)
-    _mark_events(ax, result, float(time[rows][0]), float(time[rows][-1]))
+    _mark_events(
+        ax, result, float(time[rows][0]), float(time[rows][-1]), phases=time_range is not None
+    )
     if force.shape[1] == 0:
         _no_data(ax, "no couplings: a single vehicle")
     else:
@@ -223,10 +226,12 @@ def plot_coupling_forces(
     )
 
 
-def _events(result: Any) -> list[tuple[float, str]]:
+def _events(result: Any, phases: bool = False) -> list[tuple[float, str]]:
     """The instants a reader of a force history needs: each command (a schedule's steps by
     their action), the time all brake forces are equal (the run-in is over) and the
-    standstill."""
+    standstill; with ``phases`` also the braking phases between the command and the equal
+    forces (the seed model's: the last vehicle's brake applying, the last first filling
+    phase over), as the HTML report marks them."""
     scenario = getattr(result, "scenario", None)
     command = getattr(scenario, "brake_command", None)
     events: list[tuple[float, str]] = []
@@ -236,6 +241,15 @@ def _events(result: Any) -> list[tuple[float, str]]:
         else:
             events.append((float(command.time), "command"))
     metrics = getattr(result, "metrics", None)
+    if phases:
+        for name, what in (
+            ("brake_effective_time", "last brake applies"),
+            ("first_phase_end_time", "first phases over"),
+        ):
+            times = np.asarray(getattr(metrics, name, []), dtype=float)
+            times = times[np.isfinite(times)]
+            if times.size:
+                events.append((float(np.max(times)), what))
     equal = getattr(metrics, "all_forces_equal_time", None)
     if equal is not None and np.isfinite(equal):
         events.append((float(equal), "forces equal"))
@@ -245,18 +259,29 @@ def _events(result: Any) -> list[tuple[float, str]]:
     return events
 
 
-def _mark_events(ax: Axes, result: Any, t0: float, t1: float) -> None:
+def _mark_events(ax: Axes, result: Any, t0: float, t1: float, phases: bool = False) -> None:
     """Dotted vertical lines, labelled at the top, at the :func:`_events` from t0 to t1."""
     from matplotlib.transforms import blended_transform_factory
 
     top = blended_transform_factory(ax.transData, ax.transAxes)
-    for when, what in _events(result):
-        if t0 <= when <= t1:
-            ax.axvline(when, color="0.45", linestyle=":", linewidth=0.9)
-            ax.text(
-                when, 0.99, f" {what}", transform=top, rotation=90, va="top", ha="left",
-                fontsize="x-small", color="0.3",
-            )  # fmt: skip
+    shown = sorted((when, what) for when, what in _events(result, phases) if t0 <= when <= t1)
+    groups: list[tuple[float, list[str]]] = []  # labels closer than a line's width: one text
+    for when, what in shown:
+        ax.axvline(when, color="0.45", linestyle=":", linewidth=0.9)
+        if groups and when - groups[-1][0] < EVENT_LABEL_GAP * (t1 - t0):
+            groups[-1][1].append(what)
+        else:
+            groups.append((when, [what]))
+    for when, names in groups:
+        ax.text(
+            when, 0.99, " " + ", ".join(names), transform=top, rotation=90, va="top",
+            ha="left", fontsize="x-small", color="0.3",
+            bbox={"boxstyle": "square,pad=0.1", "facecolor": "white", "alpha": 0.7, "lw": 0},
+        )  # fmt: skip
+
+
+EVENT_LABEL_GAP = 0.025
+"""Events closer than this share of the time axis share one label (the first's place)."""
 
 
 ONSET_SHARE = 0.6
@@ -361,6 +386,74 @@ def plot_peak_forces(
         "coupling number from the front [-]",
         "peak force [kN] (compression +, tension −)",
         len(ax.get_legend_handles_labels()[1]),
+    )
+
+
+def plot_coupling_travel(result: Any, ax: Axes | None = None) -> Axes:
+    """How much of its stroke each coupling used: the buffers' share at the largest
+    compression (above zero) and the draw gear's at the largest tension (below zero), after
+    the slack [%], along the train.
+
+    100 % is the end of stroke: beyond it the elements are solid and the force follows the
+    stand-in solid stiffness (docs/model.md). The lines at ±100 % are drawn when the shares
+    come within reach of them; otherwise the axes say where they are.
+
+    Parameters
+    ----------
+    result : Result
+        Uses ``metrics.buffer_stroke_used`` and ``metrics.draw_gear_stroke_used`` [-] and
+        ``metrics.max_compression_deflection`` / ``max_tension_deflection`` [m].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, stroke used [%] against coupling number [-].
+    """
+    ax = _new_axes(ax)
+    title = f"Stroke used by the couplings: {_scenario_name(result)}"
+    metrics = result.metrics
+    buffers = 100.0 * np.asarray(metrics.buffer_stroke_used, dtype=float)
+    draw_gear = 100.0 * np.asarray(metrics.draw_gear_stroke_used, dtype=float)
+    if buffers.size == 0:
+        _no_data(ax, "no couplings: a single vehicle")
+        return _finish(ax, title, "coupling number [-]", "", 0)
+    number = np.arange(1, buffers.size + 1)
+    squeezed = np.asarray(metrics.max_compression_deflection, dtype=float)
+    stretched = np.asarray(metrics.max_tension_deflection, dtype=float)
+    for shares, deflections, sign, colour, marker, what in (
+        (buffers, squeezed, 1.0, COMPRESSION_COLOUR, "o-", "buffers (compression)"),
+        (draw_gear, stretched, -1.0, TENSION_COLOUR, "s--", "draw gear (tension)"),
+    ):
+        j = int(np.argmax(shares))
+        label = (
+            f"{what}: at most {shares[j]:.3g} % "
+            f"(coupling {j + 1}, deflection {1e3 * deflections[j]:.3g} mm)"
+        )
+        ax.plot(number, sign * shares, marker, color=colour, label=label)
+    ax.axhline(0.0, color="black", linewidth=0.6)
+    reach = max(float(np.max(buffers)), float(np.max(draw_gear)))
+    if reach >= 40.0:
+        for sign in (1.0, -1.0):
+            ax.axhline(sign * 100.0, color="black", linestyle=":", linewidth=1.0)
+        ax.text(
+            0.01, 100.0, " end of stroke: solid beyond", transform=ax.get_yaxis_transform(),
+            va="bottom", fontsize="x-small", color="0.3",
+        )  # fmt: skip
+    else:
+        ax.text(
+            0.99, 0.03, "end of stroke (100 %) off the scale", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize="x-small", color="0.3",
+        )  # fmt: skip
+    ax.margins(y=0.25)
+    ax.xaxis.get_major_locator().set_params(integer=True)
+    return _finish(
+        ax,
+        title,
+        "coupling number from the front [-]",
+        "stroke used [%] (buffers +, draw gear −)",
+        2,
     )
 
 
@@ -735,7 +828,8 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
     -------
     dict of str to bytes
         ``coupling_forces.png``, ``coupling_forces_onset.png`` (when the onset of braking
-        is shorter than :data:`ONSET_SHARE` of the run), ``peak_forces.png``, ``speed.png``,
+        is shorter than :data:`ONSET_SHARE` of the run), ``peak_forces.png``,
+        ``coupling_travel.png``, ``speed.png``,
         ``brake_cylinder_pressure.png`` and ``brake_forces.png`` (for a result with brake
         forces); ``adhesion.png`` for a run with an adhesion model.
     """
@@ -747,6 +841,8 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
         "speed.png": plot_speed,
         "brake_cylinder_pressure.png": plot_brake_cylinder_pressure,
     }
+    if getattr(result.metrics, "buffer_stroke_used", None) is not None:
+        plots["coupling_travel.png"] = plot_coupling_travel
     if getattr(result, "acceleration", None) is not None:
         plots["acceleration.png"] = plot_acceleration
     if not _onset_is_short(result):  # the whole run's figure shows it as well

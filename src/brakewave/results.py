@@ -49,6 +49,10 @@ COLUMN_UNITS = {
     "max_compression_time": "s",
     "max_tension": "N",
     "max_tension_time": "s",
+    "max_compression_deflection": "m",
+    "max_tension_deflection": "m",
+    "buffer_stroke_used": "-",
+    "draw_gear_stroke_used": "-",
 }
 """SI unit of every column of :meth:`Result.to_dataframe` and :meth:`Result.peaks_dataframe`
 (also in each frame's ``attrs["units"]``; docs/outputs.md)."""
@@ -149,7 +153,9 @@ class Result:
         value (lists in vehicle order, front first; :attr:`~brakewave.metrics.Metrics.slide_events`,
         :attr:`~brakewave.metrics.Metrics.max_adhesion_used`). ``couplings_solid_in_compression``
         and ``couplings_solid_in_tension`` number the couplings whose buffers or draw gear went
-        beyond their stroke (:func:`~brakewave.metrics.solid_couplings`).
+        beyond their stroke (:func:`~brakewave.metrics.solid_couplings`);
+        ``max_buffer_stroke_used`` and ``max_draw_gear_stroke_used`` are the largest shares
+        of a stroke any coupling used (:func:`~brakewave.metrics.stroke_used`).
         """
         m = self.metrics
         summary: dict[str, Any] = {
@@ -174,6 +180,8 @@ class Result:
                 int(j) + 1 for j in np.flatnonzero(m.solid_compression)
             ],
             "couplings_solid_in_tension": [int(j) + 1 for j in np.flatnonzero(m.solid_tension)],
+            "max_buffer_stroke_used": None,
+            "max_draw_gear_stroke_used": None,
             "energy": {k: _num(v) for k, v in m.energy.items()},
             "steps": self.stats.accepted_steps,
             "rejected_steps": self.stats.rejected_steps,
@@ -191,6 +199,8 @@ class Result:
                 "max_tension": float(m.max_tension[jt]),
                 "max_tension_coupling": jt + 1,
                 "max_tension_time": float(m.max_tension_time[jt]),
+                "max_buffer_stroke_used": float(np.max(m.buffer_stroke_used)),
+                "max_draw_gear_stroke_used": float(np.max(m.draw_gear_stroke_used)),
             }
         return summary
 
@@ -206,8 +216,10 @@ class Result:
     def peaks_dataframe(self) -> pd.DataFrame:
         """Peak compression and tension of every coupling with their times: columns
         ``coupling`` [-] (1 = front), ``max_compression`` [N], ``max_compression_time`` [s],
-        ``max_tension`` [N, magnitude], ``max_tension_time`` [s] (units also in
-        ``frame.attrs["units"]``)."""
+        ``max_tension`` [N, magnitude], ``max_tension_time`` [s], and how far it travelled:
+        ``max_compression_deflection``, ``max_tension_deflection`` [m, magnitude] and the
+        shares of the stroke used, ``buffer_stroke_used``, ``draw_gear_stroke_used`` [-]
+        (1 at the end of stroke; units also in ``frame.attrs["units"]``)."""
         from brakewave.io.results_files import peaks_frame
 
         frame = peaks_frame(self)
@@ -323,6 +335,12 @@ class Result:
         from brakewave.plotting import plot_peak_forces
 
         return plot_peak_forces(self, ax=ax)
+
+    def plot_coupling_travel(self, ax=None):
+        """Share of the buffers' and draw gear's stroke each coupling used, along the train."""
+        from brakewave.plotting import plot_coupling_travel
+
+        return plot_coupling_travel(self, ax=ax)
 
     def plot_speed(self, ax=None):
         """Speed of every vehicle against time."""

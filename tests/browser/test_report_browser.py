@@ -108,7 +108,9 @@ def test_run_report_in_chromium(browser, founding_fast, tmp_path) -> None:
     path = tmp_path / "report.html"
     path.write_text(render_run_report(founding_fast["coaches-10x30t"]), encoding="utf-8")
     page, errors = _open(browser, path)
-    _assert_charts_rendered(page, expected=8)  # with the brake forces (no adhesion model)
+    _assert_charts_rendered(
+        page, expected=9
+    )  # with the brake forces (no adhesion model) and the stroke used
     assert _visible_traces(page, "c3") == 2
     _toggle(page, "#coupling-forces", "c3")
     assert _visible_traces(page, "c3") == 0
@@ -174,8 +176,8 @@ def test_study_report_in_chromium(browser, tmp_path) -> None:
     path = tmp_path / "study.html"
     path.write_text(render_study_report(run.table, summary(run.table, study)), encoding="utf-8")
     page, errors = _open(browser, path)
-    # 6 metrics × (histogram + exceedance) + 6 sensitivity charts
-    _assert_charts_rendered(page, expected=18)
+    # 8 metrics × (histogram + exceedance) + 8 sensitivity charts
+    _assert_charts_rendered(page, expected=24)
     assert "P(metric &gt; limit)" in path.read_text(encoding="utf-8")
     page.screenshot(path=str(tmp_path / "study_report.png"), full_page=True)
     assert errors == []

@@ -29,6 +29,7 @@ RUN_FILES = {
     "coupling_forces.png",
     "coupling_forces_onset.png",
     "peak_forces.png",
+    "coupling_travel.png",
     "speed.png",
     "brake_cylinder_pressure.png",
     "brake_forces.png",
@@ -86,6 +87,9 @@ def test_run_default_case_writes_everything(runner) -> None:
     assert set(vehicles["vehicle"]) == set(range(1, 11))
     assert "slide events" not in outcome.stdout  # no WSP, no adhesion: no adhesion rows
     assert summary["slide_events_per_vehicle"] == [0] * 10
+    shown = " ".join(outcome.stdout.split())
+    share = 100.0 * summary["max_buffer_stroke_used"]
+    assert f"buffer stroke used │ {share:.3g} │ % (max)" in shown
 
 
 def test_run_wsp_case_reports_slides_and_adhesion_per_vehicle(runner) -> None:
@@ -384,7 +388,7 @@ print("same", len(serial))
 """
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.split() == ["same", "14"]
+    assert done.stdout.split() == ["same", "15"]
 
 
 def test_a_single_vehicle_has_no_coupling_numbers_in_compare(runner, tmp_path) -> None:

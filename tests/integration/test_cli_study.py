@@ -208,3 +208,24 @@ def test_an_invalid_combination_of_draws_leaves_nothing_behind(tmp_path) -> None
     result = CliRunner().invoke(app, args)
     assert result.exit_code == 0, result.output
     assert len(pd.read_parquet(out / "results.parquet")) == 6
+
+
+def test_the_stroke_used_is_a_study_metric_with_a_limit(tmp_path) -> None:
+    """How near the buffers came to going solid was no study metric: now the largest share
+    of the stroke used, equal to the run's, with a limit in per cent."""
+    path = tmp_path / "stroke.toml"
+    path.write_text(
+        'base = "coaches-10x30t"\n[[grid]]\nfield = "train.vehicles[*].mass"\n'
+        'values = ["30 t", "50 t"]\n[limits]\nmax_buffer_stroke_used = "0.4 %"\n'
+    )
+    result = CliRunner().invoke(app, ["study", str(path), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 0, result.output
+    table = pd.read_parquet(tmp_path / "o" / "results.parquet")
+    run = bw.simulate(bw.load_scenario("coaches-10x30t")).summary()
+    assert table["max_buffer_stroke_used"][0] == pytest.approx(run["max_buffer_stroke_used"])
+    assert table["max_buffer_stroke_used"][1] > table["max_buffer_stroke_used"][0]
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    exceeded = summary["exceedance"]["max_buffer_stroke_used"]
+    assert exceeded["limit"] == pytest.approx(0.004)
+    expected = float((table["max_buffer_stroke_used"] > 0.004).mean())
+    assert exceeded["probability"] == pytest.approx(expected)

@@ -14,6 +14,7 @@ from brakewave.metrics import (
     compute_metrics,
     energy_audit,
     solid_couplings,
+    stroke_used,
 )
 from brakewave.physics import coupling as pc
 from brakewave.physics import motion as pm
@@ -183,6 +184,20 @@ def test_couplings_beyond_their_stroke_are_solid(make_scenario):
     assert_allclose(compressed, [buffers - 1e-3, buffers + 1e-3, 0.0], rtol=1e-15)
     assert_allclose(stretched, [1e-3, 0.0, draw_gear + 1e-3], rtol=1e-15)
     assert list(solid_c) == [False, True, False] and list(solid_t) == [False, False, True]
+
+
+def test_stroke_used_counts_from_the_end_of_the_slack(make_scenario, uic_coupling):
+    """Share of the stroke used = (d − slack) / stroke: 0 within the slack, 1 at the end of
+    stroke, above 1 where the coupling is solid (as :func:`solid_couplings` says)."""
+    slack = uic_coupling.draw_gear.model_copy(update={"slack": 0.03})
+    loose = uic_coupling.model_copy(update={"draw_gear": slack})
+    p = assemble(make_scenario(n=4, initial_speed=20.0, coupling=loose))
+    buffer_stroke, draw_stroke = p.cpl[0, pc.S_STROKE], p.cpl[0, pc.T_OFFSET + pc.S_STROKE]
+    compressed = np.array([0.5 * buffer_stroke, buffer_stroke, buffer_stroke + 0.01])
+    stretched = np.array([0.02, 0.03 + draw_stroke, 0.03 + 0.25 * draw_stroke])
+    buffers, draw_gear = stroke_used(p, compressed, stretched)
+    assert_allclose(buffers, [0.5, 1.0, 1.0 + 0.01 / buffer_stroke], rtol=1e-12)
+    assert_allclose(draw_gear, [0.0, 1.0, 0.25], rtol=1e-12)
 
 
 def test_deceleration_is_taken_along_the_motion(make_scenario):

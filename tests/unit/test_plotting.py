@@ -372,3 +372,53 @@ def test_acceleration_figure_marks_the_largest_deceleration() -> None:
     )
     assert_array_equal(ax.get_lines()[0].get_ydata(), result.acceleration[:, 0])
     assert result.plot_acceleration().get_title() == "Acceleration: loco120-9x30t"
+
+
+def test_coupling_travel_shows_the_share_of_the_stroke_used() -> None:
+    """Nothing showed how far the buffers and draw gear travelled, nor how near their end of
+    stroke: the shares per coupling (buffers up, draw gear down), their largest with the
+    deflection in the legend, and the end of stroke drawn where the shares come near it."""
+    import brakewave
+    from brakewave.io.scenario_file import parse_scenario
+
+    result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t"))
+    m = result.metrics
+    ax = plotting.plot_coupling_travel(result)
+    buffers, draw_gear = ax.get_lines()[:2]
+    assert_allclose(buffers.get_ydata(), 100.0 * m.buffer_stroke_used, rtol=1e-12)
+    assert_allclose(draw_gear.get_ydata(), -100.0 * m.draw_gear_stroke_used, rtol=1e-12)
+    j = int(np.argmax(m.buffer_stroke_used))
+    assert buffers.get_label() == (
+        f"buffers (compression): at most {100 * m.buffer_stroke_used[j]:.3g} % "
+        f"(coupling {j + 1}, deflection {1e3 * m.max_compression_deflection[j]:.3g} mm)"
+    )
+    assert not any(line.get_ydata()[0] == 100.0 for line in ax.get_lines()[2:])
+    assert "off the scale" in " ".join(t.get_text() for t in ax.texts)
+    text = (
+        'name = "c60"\ninitial_speed = "250 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        'count = 60\n[solver]\nmax_time = "120 s"\n'
+    )
+    long = brakewave.simulate(parse_scenario(text, file="c60.toml"))
+    ax = long.plot_coupling_travel()
+    levels = {float(line.get_ydata()[0]) for line in ax.get_lines()[2:]}
+    assert {100.0, -100.0} <= levels
+    solid = long.summary()["couplings_solid_in_compression"]
+    shares = ax.get_lines()[0].get_ydata()
+    assert solid and [j + 1 for j in np.flatnonzero(shares > 100.0)] == solid
+
+
+def test_the_onset_figure_marks_the_braking_phases() -> None:
+    """The report marked the last brake applying and the first phases ending; the onset
+    figure did not. Labels closer than a line's width share one text."""
+    import brakewave
+
+    result = brakewave.simulate(brakewave.load_scenario("coaches-10x30t"))
+    m = result.metrics
+    ax = plotting.plot_coupling_forces_onset(result)
+    lines = {round(float(line.get_xdata()[0]), 9) for line in ax.get_lines()[9:]}
+    for when in (np.max(m.brake_effective_time), np.max(m.first_phase_end_time)):
+        assert round(float(when), 9) in lines
+    labels = [t.get_text().strip() for t in ax.texts]
+    assert "first phases over, last brake applies" in labels  # 1.67 and 1.75 s: one label
+    whole = [t.get_text().strip() for t in plotting.plot_coupling_forces(result).texts]
+    assert not any("first phases" in label for label in whole)

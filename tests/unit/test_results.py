@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import brakewave as bw
 from brakewave.scenario import Scenario
@@ -195,6 +196,10 @@ def test_the_frames_carry_their_units(result, tmp_path):
         "max_compression_time": "s",
         "max_tension": "N",
         "max_tension_time": "s",
+        "max_compression_deflection": "m",
+        "max_tension_deflection": "m",
+        "buffer_stroke_used": "-",
+        "draw_gear_stroke_used": "-",
     }
     result.save(tmp_path, figures=False)
     assert pd.read_parquet(tmp_path / "couplings.parquet").attrs["units"]["coupling_force"] == "N"
@@ -262,3 +267,22 @@ def test_notes_say_why_a_train_has_no_stopping_distance() -> None:
     (note,) = result.notes()
     assert note.startswith("coaches-10x30t was moving again at solver.max_time = 80 s")
     assert "Vehicle 5 has neither a brake nor running resistance" in note
+
+
+def test_the_peaks_say_how_much_of_the_stroke_each_coupling_used(result, tmp_path):
+    """peaks.csv and summary.json gave the forces but not how far the buffers and draw gear
+    travelled: the largest deflections, the shares of the strokes (d − slack) / stroke, and
+    the train's largest share."""
+    import pandas as pd
+
+    m = result.metrics
+    peaks = result.peaks_dataframe()
+    assert_allclose(peaks["max_compression_deflection"], m.max_compression_deflection, rtol=0)
+    stroke = result.scenario.train.couplings[0].buffers.stroke
+    assert_allclose(peaks["buffer_stroke_used"], m.max_compression_deflection / stroke, rtol=1e-12)
+    result.save(tmp_path, figures=False)
+    written = pd.read_csv(tmp_path / "peaks.csv")
+    assert_allclose(written["draw_gear_stroke_used"], m.draw_gear_stroke_used, rtol=1e-12)
+    summary = result.summary()
+    assert summary["max_buffer_stroke_used"] == float(np.max(m.buffer_stroke_used)) > 0.0
+    assert summary["max_draw_gear_stroke_used"] == float(np.max(m.draw_gear_stroke_used)) > 0.0

@@ -47,6 +47,10 @@ PEAK_COLUMNS = (
     "max_compression_time",
     "max_tension",
     "max_tension_time",
+    "max_compression_deflection",
+    "max_tension_deflection",
+    "buffer_stroke_used",
+    "draw_gear_stroke_used",
 )
 
 
@@ -150,8 +154,10 @@ def peaks_frame(result: Any) -> pd.DataFrame:
     -------
     DataFrame
         Columns ``coupling`` [-] (1 … n−1 from the front), ``max_compression`` [N],
-        ``max_compression_time`` [s], ``max_tension`` [N, magnitude] and ``max_tension_time``
-        [s].
+        ``max_compression_time`` [s], ``max_tension`` [N, magnitude], ``max_tension_time``
+        [s], the largest deflections ``max_compression_deflection`` and
+        ``max_tension_deflection`` [m, magnitude], and the shares of the strokes they used,
+        ``buffer_stroke_used`` and ``draw_gear_stroke_used`` [-] (above 1: solid).
     """
     metrics = result.metrics
     frame = pd.DataFrame(

@@ -61,6 +61,9 @@ class RunData:
     adhesion_used, adhesion_available : ndarray, shape (nt, n), or None
         Adhesion the friction brake demands and the available adhesion [-] (NaN without an
         adhesion model; see :class:`~brakewave.results.Result`).
+    buffer_stroke_used, draw_gear_stroke_used : ndarray, shape (n − 1,), or None
+        Share of the buffers' and of the draw gear's stroke each coupling used [-] (None for
+        a directory written before ``peaks.csv`` had them).
     """
 
     scenario: Scenario
@@ -77,6 +80,8 @@ class RunData:
     brake_force: np.ndarray | None = None
     adhesion_used: np.ndarray | None = None
     adhesion_available: np.ndarray | None = None
+    buffer_stroke_used: np.ndarray | None = None
+    draw_gear_stroke_used: np.ndarray | None = None
 
     @property
     def name(self) -> str:
@@ -107,6 +112,8 @@ def run_data_from_result(result: Any) -> RunData:
         brake_force=result.brake_force,
         adhesion_used=result.adhesion_used,
         adhesion_available=result.adhesion_available,
+        buffer_stroke_used=np.asarray(m.buffer_stroke_used, dtype=float),
+        draw_gear_stroke_used=np.asarray(m.draw_gear_stroke_used, dtype=float),
     )
 
 
@@ -190,6 +197,11 @@ def _run_data(directory: Path, scenario: Any, summary: dict, n: int) -> RunData:
             name: _wide(vehicles, "vehicle", name, n)
             for name in ("brake_force", "adhesion_used", "adhesion_available")
             if name in vehicles.columns
+        },
+        **{
+            name: peaks[name].to_numpy(dtype=float)
+            for name in ("buffer_stroke_used", "draw_gear_stroke_used")
+            if name in peaks.columns
         },
     )
 

@@ -39,6 +39,7 @@ def render_run_data(data: RunData) -> str:
         section("Key figures", key_figures(data), anchor="key-figures"),
         coupling_section(data),
         section("Peak forces along the train", peaks_figure(data, "peaks")),
+        *travel_section(data),
         section("Speed and distance", motion_figures(data)),
         section("Braking wave", pressure_figure(data), lead=_wave_lead(data)),
         *brake_force_section(data),
@@ -265,6 +266,56 @@ def peaks_figure(data: RunData, chart_id: str) -> str:
         legend(series, toggles=True),
         scope=True,
     )
+
+
+def travel_section(data: RunData) -> list[str]:
+    """The share of the buffers' (+) and draw gear's (−) stroke each coupling used [%], with
+    the end of stroke marked where the shares come near it; nothing for one vehicle or a
+    directory written without the shares."""
+    buffers, draw_gear = data.buffer_stroke_used, data.draw_gear_stroke_used
+    if buffers is None or draw_gear is None or buffers.size == 0:
+        return []
+    couplings = np.arange(1, buffers.size + 1, dtype=float)
+    series = [
+        Series("bstroke", "buffers", couplings, 100.0 * buffers, "#1f77b4", markers=True),
+        Series(
+            "dstroke",
+            "draw gear (negative)",
+            couplings,
+            -100.0 * draw_gear,
+            "#d62728",
+            dash="6 3",
+            markers=True,
+        ),
+    ]
+    reach = 100.0 * max(float(np.max(buffers)), float(np.max(draw_gear)))
+    if reach >= 40.0:  # the end of stroke within reach: draw it
+        ends = couplings[[0, -1]]
+        series += [
+            Series("bend", "end of stroke", ends, np.array([100.0, 100.0]), "#52606d", "2 3"),
+            Series("dend", "", ends, np.array([-100.0, -100.0]), "#52606d", "2 3"),
+        ]
+    jb, jd = int(np.argmax(buffers)), int(np.argmax(draw_gear))
+    caption = (
+        f"Share of its stroke each coupling used at its largest deflection, after any slack: "
+        f"buffers at most {100.0 * buffers[jb]:.3g} % (coupling {jb + 1}), draw gear at most "
+        f"{100.0 * draw_gear[jd]:.3g} % (coupling {jd + 1}). At 100 % the elements are solid; "
+        "beyond, the force follows the stand-in solid stiffness."
+    )
+    svg = line_chart(
+        series,
+        title="Stroke used by the couplings",
+        chart_id="travel",
+        xlabel="coupling (1 = front)",
+        ylabel="stroke used [%]",
+        zero=True,
+    )
+    return [
+        section(
+            "Stroke used by the couplings",
+            figure(svg, caption, legend(series[:2], toggles=True), scope=True),
+        )
+    ]
 
 
 def motion_figures(data: RunData) -> str:

@@ -33,6 +33,8 @@ METRICS = {
     "max_tension": ("max tension", 1.0e3, "kN"),
     "max_deceleration": ("max deceleration", 1.0, "m/s²"),
     "max_jerk": ("max jerk", 1.0, "m/s³"),
+    "max_buffer_stroke_used": ("buffer stroke used", 0.01, "%"),
+    "max_draw_gear_stroke_used": ("draw-gear stroke used", 0.01, "%"),
 }
 PERCENTILES = (1, 5, 10, 50, 90, 95, 99)  # [%]
 _FACTOR = "#7f7f7f"  # matplotlib's tab:grey, the factors' bars in tornado.png

@@ -69,6 +69,8 @@ _DISPLAY = {
     "max_tension": ("max tension [kN]", 1.0e3),
     "max_deceleration": ("max deceleration [m/s²]", 1.0),
     "max_jerk": ("max jerk [m/s³]", 1.0),
+    "max_buffer_stroke_used": ("buffer stroke used [%]", 0.01),
+    "max_draw_gear_stroke_used": ("draw-gear stroke used [%]", 0.01),
 }
 
 
@@ -185,7 +187,9 @@ def summary(table: pd.DataFrame, study: Any) -> dict[str, Any]:
         "status": {str(k): int(v) for k, v in statuses.items()},
         "units": {k: v for k, v in METRICS.items() if v is not None},
         "metrics": {
-            m: _statistics(_finite(table[m])) if METRICS[m] else _counts(_finite(table[m]))
+            m: _statistics(_finite(table[m]))
+            if METRICS[m] is not None
+            else _counts(_finite(table[m]))
             for m in METRICS
             if m in table
         },

@@ -24,7 +24,8 @@ from brakewave.simulation import integrate
 
 __all__ = ["METRICS", "evaluate", "max_jerk"]
 
-#: Metric columns of a study table and their SI units (``None``: a count or an index).
+#: Metric columns of a study table and their SI units (``"-"``: dimensionless; ``None``: a
+#: count or an index).
 METRICS: dict[str, str | None] = {
     "stopping_distance": "m",
     "stopping_time": "s",
@@ -36,6 +37,8 @@ METRICS: dict[str, str | None] = {
     "max_tension_time": "s",
     "max_deceleration": "m/s^2",
     "max_jerk": "m/s^3",
+    "max_buffer_stroke_used": "-",
+    "max_draw_gear_stroke_used": "-",
 }
 
 
@@ -100,6 +103,8 @@ def evaluate(scenario: Scenario) -> dict[str, Any]:
         "stopping_time": metrics.stopping_time,
         "max_deceleration": float(np.max(metrics.max_deceleration)),
         "max_jerk": max_jerk(raw.t, acceleration, raw.stuck, raw.y[:, problem.n : 2 * problem.n]),
+        "max_buffer_stroke_used": _largest(metrics.buffer_stroke_used),
+        "max_draw_gear_stroke_used": _largest(metrics.draw_gear_stroke_used),
     }
     return row | _peaks(
         metrics.max_compression,
@@ -107,6 +112,11 @@ def evaluate(scenario: Scenario) -> dict[str, Any]:
         metrics.max_compression_time,
         metrics.max_tension_time,
     )
+
+
+def _largest(shares: np.ndarray) -> float:
+    """The train's largest share of a stroke used [-] (NaN for one vehicle: no coupling)."""
+    return float(np.max(shares)) if shares.size else float("nan")
 
 
 _NONE = 1e-6

@@ -540,6 +540,6 @@ def _limits(document, file: str) -> dict[str, float]:
         raise _error("expected a table [limits]", file, "limits", table)
     check_keys(table, _LIMIT_METRICS, Origin(file, "limits"))
     return {
-        key: _convert(value, METRICS[key] or "", file, f"limits.{key}")
+        key: _convert(value, "" if METRICS[key] == "-" else METRICS[key], file, f"limits.{key}")
         for key, value in table.items()
     }

@@ -39,6 +39,10 @@ class FakeResult:
             max_compression_time=np.array([1.0, 1.5]),
             max_tension=np.array([1.0e4, 3.0e4]),
             max_tension_time=np.array([4.0, 4.5]),
+            max_compression_deflection=np.array([0.01, 0.005]),
+            max_tension_deflection=np.array([0.002, 0.004]),
+            buffer_stroke_used=np.array([0.01, 0.005]) / 0.22,
+            draw_gear_stroke_used=np.array([0.002, 0.004]) / 0.15,
         )
 
     def to_dataframe(self, table: str = "vehicles") -> pd.DataFrame:

@@ -21,6 +21,7 @@ SECTIONS = (
     "Key figures",
     "Coupling forces",
     "Peak forces along the train",
+    "Stroke used by the couplings",
     "Speed and distance",
     "Braking wave",
     "Brake forces and adhesion",
@@ -159,3 +160,26 @@ def test_a_long_train_draws_its_most_loaded_couplings_and_some_vehicles() -> Non
     assert shown_vehicles(n)[0] == 0 and shown_vehicles(n)[-1] == n - 1
     small = SimpleNamespace(coupling_force=np.zeros((3, 9)), max_compression=np.ones(9))
     assert shown_couplings(small) == list(range(9)) and shown_vehicles(10) == list(range(10))
+
+
+def test_the_stroke_used_is_charted_and_older_directories_still_report(result, tmp_path) -> None:
+    """The report showed no coupling travel: now a chart of the share of the buffers' and
+    draw gear's stroke used, captioned with the largest; a directory whose peaks.csv predates
+    the shares still gives a report, without the chart."""
+    import numpy as np
+    import pandas as pd
+
+    html = render_run_report(result)
+    m = result.metrics
+    j = int(np.argmax(m.buffer_stroke_used))
+    assert f"buffers at most {100 * m.buffer_stroke_used[j]:.3g} % (coupling {j + 1})" in html
+    assert 'data-series="bstroke"' in html and 'data-series="dstroke"' in html
+    assert 'data-series="bend"' not in html  # 0.35 % of the stroke: the end is off the chart
+    result.save(tmp_path, figures=False)
+    peaks = pd.read_csv(tmp_path / "peaks.csv")
+    peaks.drop(columns=["buffer_stroke_used", "draw_gear_stroke_used"]).to_csv(
+        tmp_path / "peaks.csv", index=False
+    )
+    older = render_run_data(run_data_from_directory(tmp_path))
+    assert "<h2>Stroke used by the couplings</h2>" not in older
+    assert "<h2>Peak forces along the train</h2>" in older
