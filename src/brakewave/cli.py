@@ -202,14 +202,10 @@ def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> 
 def _failure_message(scenario: Any, error: Exception) -> str:
     """The integration failure, after the scenario's file (or name: ``compare`` runs several),
     with the setting to change when it hit the step limit."""
-    from brakewave.engines.common import STATUS
-
     text = str(error)
-    if text.startswith(STATUS[2]):
-        text += (
-            f" (solver.max_steps = {scenario.solver.max_steps:,}: raise max_steps in the "
-            "[solver] table of the scenario file)"
-        )
+    if getattr(error, "setting", ""):  # the step limit: where a file user raises it
+        text = f"{error.where} ({error.setting}: raise max_steps in the [solver] table of the "
+        text += "scenario file)"
     from brakewave.io.library import LIBRARY_LABEL
 
     source = scenario.source_file or ""

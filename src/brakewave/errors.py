@@ -77,13 +77,30 @@ class IntegrationError(BrakewaveError, RuntimeError):
         The vehicle or coupling concerned, e.g. ``"vehicle 3"`` or ``"coupling 2"``.
     state : dict, optional
         The last accepted state, by quantity name.
+    setting : str, optional
+        The setting that bounded the run, with its value (``"solver.max_steps = 100"``), when
+        one did: the message says how to raise it.
     """
 
     def __init__(
-        self, message: str, *, time: float, location: str = "", state: dict | None = None
+        self,
+        message: str,
+        *,
+        time: float,
+        location: str = "",
+        state: dict | None = None,
+        setting: str = "",
     ) -> None:
         self.time = time
         self.location = location
         self.state = state or {}
+        self.setting = setting
         where = f" at {location}" if location else ""
-        super().__init__(f"{message} at t = {time:.6g} s{where}")
+        self.where = f"{message} at t = {time:.6g} s{where}"
+        """What failed, when and where, without the setting."""
+        raise_it = (
+            f" ({setting}: raise it, in Python with scenario.updated(solver={{'max_steps': ...}}))"
+            if setting
+            else ""
+        )
+        super().__init__(self.where + raise_it)

@@ -65,7 +65,14 @@ def _file_axes() -> Axes:
     """The Axes of a new, backend-free Figure, for rendering to a file."""
     figure = Figure(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
     figure._brakewave_file = True  # fixed margins where they suffice (:func:`_fixed_margins`)
-    return figure.add_subplot()
+    return _own(figure.add_subplot())
+
+
+def _own(ax: Axes) -> Axes:
+    """Mark ``ax`` as made here: only such axes get a legend outside them (a caller's axes
+    may have neighbours, or a figure without room on the right)."""
+    ax._brakewave_own = True
+    return ax
 
 
 def _new_axes(ax: Axes | None) -> Axes:
@@ -78,7 +85,7 @@ def _new_axes(ax: Axes | None) -> Axes:
         import matplotlib.pyplot as plt
 
         _, ax = plt.subplots(figsize=FIGURE_SIZE, dpi=FIGURE_DPI, layout="constrained")
-        return ax
+        return _own(ax)
     return _file_axes()
 
 
@@ -91,11 +98,14 @@ def _finish(
     ax: Axes, title: str, xlabel: str, ylabel: str, legend_entries: int, outside: bool = False
 ) -> Axes:
     """Set title and axis labels, a grid and (for a readable number of lines) a legend;
-    ``outside`` puts the legend right of the axes, off dense time series."""
+    ``outside`` puts the legend right of the axes, off dense time series, in axes made here
+    (a caller's own axes keep it inside, where neighbouring axes or the figure's edge cannot
+    cover it)."""
     ax.set_title(title)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
+    outside = outside and getattr(ax, "_brakewave_own", False)
     legend = 0 < legend_entries <= 30
     if legend:
         place = {"loc": "upper left", "bbox_to_anchor": (1.01, 1.0)} if outside else {}
@@ -197,6 +207,11 @@ def plot_coupling_forces(
         if not t0 < t1:
             raise ValueError(f"time_range must run forward (t0 < t1), got ({t0:g}, {t1:g}) s")
         rows = (time >= t0) & (time <= t1)
+        if not np.any(rows):
+            raise ValueError(
+                f"time_range ({t0:g}, {t1:g}) s holds no output sample: the run has samples "
+                f"from {time[0]:g} to {time[-1]:g} s, every {_sample_step(time):g} s"
+            )
     ax = _new_axes(ax)
     entries = _plot_lines(
         ax,
@@ -224,6 +239,13 @@ def plot_coupling_forces(
         entries,
         outside=True,
     )
+
+
+def _sample_step(time: np.ndarray) -> float:
+    """The output step of ``time`` [s] (its most common spacing; 0 for one sample)."""
+    if time.size < 2:
+        return 0.0
+    return float(np.median(np.diff(time)))
 
 
 def _events(result: Any, phases: bool = False) -> list[tuple[float, str]]:

@@ -3,6 +3,7 @@ solver settings. It is everything a simulation needs, validated."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any, Literal
 
 from pydantic import Field, model_validator
@@ -14,7 +15,9 @@ from brakewave.components.base import (
     FieldError,
     Pressure,
     Speed,
+    Switch,
     Time,
+    WholeNumber,
     quantity,
 )
 from brakewave.train import Train
@@ -88,7 +91,7 @@ class BrakeCommand(Component):
 
     kind: Literal["emergency", "schedule"] = "emergency"
     time: Time = Field(0.0, ge=0.0, le=3600.0, description="Time of the command [s].")
-    position: int = Field(
+    position: WholeNumber = Field(
         1,
         ge=1,
         strict=True,  # a TOML integer: 2.0 or "2" is a mistake, as for [[train]] count
@@ -175,7 +178,7 @@ class SolverSettings(Component):
     output_step: Time = Field(
         0.02, gt=0.0, le=10.0, description="Interval of the output samples [s]."
     )
-    max_steps: int = Field(
+    max_steps: WholeNumber = Field(
         5_000_000, ge=100, strict=True, description="Maximum number of steps [-]."
     )
 
@@ -202,13 +205,13 @@ class Scenario(Component):
     initial_speed: Speed = Field(..., gt=0.0, le=150.0, description="Initial speed [m/s].")
     brake_command: BrakeCommand = Field(default_factory=BrakeCommand)
     track: Track = Field(default_factory=Track)
-    running_resistance: bool = Field(
+    running_resistance: Switch = Field(
         True,
         strict=True,  # true or false: "no" or 0 is a mistake
         description="Include running resistance (off = the founding paper's first approximation).",
     )
     solver: SolverSettings = Field(default_factory=SolverSettings)
-    seed: int = Field(0, ge=0, strict=True, description="Seed of every random draw [-].")
+    seed: WholeNumber = Field(0, ge=0, strict=True, description="Seed of every random draw [-].")
     source_file: str | None = Field(
         None, description="File the scenario was read from.", json_schema_extra=INTERNAL
     )
@@ -227,7 +230,7 @@ class Scenario(Component):
 
     __str__ = __repr__
 
-    def updated(self, **changes: Any) -> Scenario:
+    def updated(self, values: Mapping[str, Any] | None = None, /, **changes: Any) -> Scenario:
         """A copy with ``changes`` to its top-level fields, validated like a scenario file:
         a bad value raises :class:`~brakewave.errors.ScenarioError` naming the field and the
         valid range (``model_copy(update=...)`` validates too, but replaces tables). Values
@@ -238,16 +241,28 @@ class Scenario(Component):
         may also be given as the ``[[train]]`` entries of a file, naming library vehicles:
         ``train=[{"vehicle": "coach-26m-disc", "count": 5, "mass": "50 t"}]``.
 
+        ``values`` sets fields anywhere in the scenario by the field paths of a study
+        (docs/studies.md): ``{"train.vehicles[4].mass": "45 t"}`` changes vehicle 4 only
+        (vehicles and couplings count from 1), ``{"train.vehicles[*].brake.pad_friction":
+        0.3}`` every vehicle's, keeping the rest of each table; a new ``brake_position``
+        brings its own filling and release times, as in a study. The ``changes`` apply after
+        them.
+
         Examples
         --------
         >>> import brakewave as bw
         >>> bw.load_scenario("coaches-10x30t").updated(initial_speed="160 km/h").initial_speed
         44.44444444444444
+        >>> s = bw.load_scenario("coaches-10x30t").updated({"train.vehicles[4].mass": "45 t"})
+        >>> [v.mass for v in s.train.vehicles[2:5]]
+        [30000.0, 45000.0, 30000.0]
         """
         from brakewave.io._validation import Origin, validate
         from brakewave.io.scenario_file import train_from_entries
 
         origin = Origin(file=f"scenario {self.name!r}, updated()")
+        if values:
+            return _set_paths(self, values, origin).updated(**changes)
         if isinstance(changes.get("train"), list):  # [[train]] entries, as a file writes them
             changes = changes | {"train": train_from_entries(changes["train"], file=origin.file)}
         data = _merged(self.model_dump(exclude_unset=True), changes)  # defaults are not values
@@ -262,6 +277,29 @@ class Scenario(Component):
                 f"(1 … {n})"
             )
         return self
+
+
+def _set_paths(scenario: Scenario, values: Mapping[str, Any], origin: Any) -> Scenario:
+    """``scenario`` with each field path of ``values`` set (:meth:`Scenario.updated`)."""
+    import json
+
+    from brakewave.errors import ScenarioError
+    from brakewave.io._validation import validate
+    from brakewave.studies.paths import locations, parse_path, set_values
+
+    if not isinstance(values, Mapping):
+        raise ScenarioError(
+            "expected a mapping of field paths to values",
+            file=origin.file,
+            value=values,
+            valid="a dict such as {'train.vehicles[4].mass': '45 t'}",
+        )
+    data = json.loads(json.dumps(scenario.model_dump(), allow_nan=True))  # tuples as lists
+    assignments = []
+    for text, value in values.items():
+        path = parse_path(text, origin.file, str(text))
+        assignments += [(where, value) for where in locations(data, path, origin.file, text)]
+    return validate(Scenario, set_values(data, assignments), origin)
 
 
 def _merged(data: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:

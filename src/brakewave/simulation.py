@@ -4,6 +4,7 @@ function; the physics lives in :mod:`brakewave.physics`, the numerics in the eng
 from __future__ import annotations
 
 import time as _time
+from numbers import Real
 from os import PathLike
 
 import numpy as np
@@ -59,22 +60,22 @@ def simulate(
             "simulate() takes a Scenario (brakewave.load_scenario(name_or_path)), a packaged "
             f"case name or a scenario file path; got {type(scenario).__name__}"
         )
-    name = engine or scenario.solver.engine
+    name = scenario.solver.engine if engine is None else engine
     try:
         run = get_engine(name)
     except ValueError as exc:
         raise ScenarioError(str(exc), field="engine", value=name) from None
-    if tolerance is not None and (
-        isinstance(tolerance, bool)
-        or not isinstance(tolerance, int | float)
-        or not 1e-12 < tolerance <= 1e-2
-    ):
-        raise ScenarioError(
-            "tolerance out of range",
-            field="tolerance",
-            value=tolerance,
-            valid="a number above 1e-12 and at most 1e-2",
-        )
+    if tolerance is not None:
+        valid = "a number above 1e-12 and at most 1e-2"
+        if isinstance(tolerance, bool | np.bool_) or not isinstance(tolerance, Real):
+            raise ScenarioError(
+                "tolerance is not a number", field="tolerance", value=tolerance, valid=valid
+            )
+        tolerance = float(tolerance)  # numpy's floats too
+        if not 1e-12 < tolerance <= 1e-2:
+            raise ScenarioError(
+                "tolerance out of range", field="tolerance", value=tolerance, valid=valid
+            )
     if engine is not None or tolerance is not None:  # the result's scenario says what ran
         solver = {"engine": name, "tolerance": scenario.solver.tolerance}
         if tolerance is not None:
@@ -121,6 +122,7 @@ def _check(raw: RawSolution, problem: Problem) -> None:
         time=raw.failure_time,
         location=_component_name(raw.failure_component, n),
         state=state,
+        setting=f"solver.max_steps = {problem.max_steps:,}" if raw.status == 2 else "",
     )
 
 

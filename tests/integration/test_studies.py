@@ -104,3 +104,23 @@ def test_resume_after_kill_recomputes_nothing(tmp_path) -> None:
     assert all(after[name] == mtime for name, mtime in before.items())  # untouched
     fresh = run_study(study, tmp_path / "fresh", workers=1).table
     pd.testing.assert_frame_equal(run.table, fresh)
+
+
+def test_a_study_run_saves_what_the_command_writes(tmp_path) -> None:
+    """From Python, run_study wrote only the chunks: results.parquet, summary.json and the
+    figures needed functions the docs did not name. StudyRun.save() writes them, the same
+    bytes as `brakewave study` (the tables and summary)."""
+    from typer.testing import CliRunner
+
+    from brakewave.cli import app
+
+    path, study = _study(tmp_path, samples=2, chunk=2)
+    run = run_study(study, tmp_path / "py", workers=1)
+    names = {p.name for p in run.save()}
+    assert {"results.parquet", "results.csv", "summary.json", "histograms.png"} <= names
+    done = CliRunner().invoke(
+        app, ["study", str(path), "-o", str(tmp_path / "cli"), "--workers", "1"]
+    )
+    assert done.exit_code == 0, done.output
+    for name in ("results.csv", "summary.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()

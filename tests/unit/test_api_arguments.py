@@ -131,3 +131,64 @@ def test_a_pint_quantity_is_taken_with_its_unit():
     assert s.updated(initial_speed=50 * ureg("km/h")).initial_speed == 50 / 3.6
     with pytest.raises(ScenarioError, match="wrong dimension"):
         s.updated(initial_speed=50 * ureg("kg"))
+
+
+def test_numpy_numbers_from_a_sweep_are_taken():
+    """A loop over np.arange handed out np.int64, which the strict integer fields, a train
+    entry's count and simulate()'s tolerance refused ("out of range" for 1e-6 as float32)."""
+    import numpy as np
+
+    s = bw.load_scenario("coaches-10x30t")
+    assert s.updated(brake_command={"position": np.int64(2)}).brake_command.position == 2
+    assert type(s.updated(seed=np.int64(3)).seed) is int
+    assert s.updated(solver={"max_steps": np.int32(1000)}).solver.max_steps == 1000
+    assert s.updated(running_resistance=np.bool_(False)).running_resistance is False
+    five = s.updated(train=[{"vehicle": "coach-26m-disc", "count": np.int64(5)}])
+    assert five.train.n_vehicles == 5
+    assert bw.simulate(five, tolerance=np.float32(1e-6)).tolerance == pytest.approx(1e-6)
+    for strict in ({"brake_command": {"position": 2.0}}, {"seed": "3"}):  # still mistakes
+        with pytest.raises(ScenarioError, match="valid integer"):
+            s.updated(**strict)
+    with pytest.raises(ScenarioError, match="tolerance is not a number"):
+        bw.simulate(s, tolerance="1e-6")
+
+
+def test_an_empty_engine_name_is_refused_not_ignored():
+    with pytest.raises(ScenarioError, match="unknown engine ''; valid: fast, scipy"):
+        bw.simulate("coaches-10x30t", engine="")
+
+
+def test_updated_sets_fields_anywhere_by_a_studys_paths():
+    """Changing one vehicle meant rebuilding the train, and a dict for its brake reset the
+    brake's other values (12 cylinders became 8). Paths change one field and keep the rest."""
+    s = bw.load_scenario("loco120-9x30t")
+    t = s.updated(
+        {"train.vehicles[4].mass": "45 t", "train.vehicles[*].brake.pad_friction": 0.3},
+        initial_speed="160 km/h",
+    )
+    assert [v.mass for v in t.train.vehicles][2:5] == [30e3, 45e3, 30e3]
+    assert {v.brake.pad_friction for v in t.train.vehicles} == {0.3}
+    loco, changed = s.train.vehicles[0].brake, t.train.vehicles[0].brake
+    assert (
+        changed.cylinder_count == loco.cylinder_count
+        and changed.wheel_diameter == loco.wheel_diameter
+    )
+    assert t.initial_speed == pytest.approx(160 / 3.6)
+    g = s.updated({"train.vehicles[2].distributor.brake_position": "G"}).train.vehicles[1]
+    assert g.distributor.filling_time == 24.0  # G's own times, not P's 4 s
+    with pytest.raises(ScenarioError, match=r"index out of range.*valid: 1 … 10"):
+        s.updated({"train.vehicles[11].mass": "45 t"})
+    with pytest.raises(ScenarioError, match="did you mean 'mass'"):
+        s.updated({"train.vehicles[4].mas": "45 t"})
+    with pytest.raises(ScenarioError, match=r"field 'train.vehicles\[4\].mass'.*valid: > 0 kg"):
+        s.updated({"train.vehicles[4].mass": "-4 t"})
+    with pytest.raises(ScenarioError, match="expected a mapping of field paths"):
+        s.updated(["train.vehicles[4].mass"])
+
+
+def test_the_step_limit_names_the_setting_and_how_to_raise_it_in_python():
+    with pytest.raises(bw.IntegrationError) as caught:
+        bw.simulate(bw.load_scenario("coaches-10x30t").updated(solver={"max_steps": 100}))
+    text = str(caught.value)
+    assert text.startswith("step limit reached at t = ")
+    assert "(solver.max_steps = 100: raise it, in Python with scenario.updated(solver=" in text

@@ -422,3 +422,31 @@ def test_the_onset_figure_marks_the_braking_phases() -> None:
     assert "first phases over, last brake applies" in labels  # 1.67 and 1.75 s: one label
     whole = [t.get_text().strip() for t in plotting.plot_coupling_forces(result).texts]
     assert not any("first phases" in label for label in whole)
+
+
+def test_a_callers_axes_keep_the_legend_inside() -> None:
+    """On a caller's axes (subplots side by side) the legend went right of the axes, over
+    the neighbour's, or off the figure's edge; the axes made here keep it outside."""
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=(12, 4))
+    left, right = figure.subplots(1, 2)
+    result = FakeResult()
+    plotting.plot_speed(result, ax=left)
+    plotting.plot_coupling_forces(result, ax=right)
+    figure.draw_without_rendering()
+    for ax in (left, right):
+        legend, frame = ax.get_legend().get_window_extent(), ax.get_window_extent()
+        assert frame.x0 <= legend.x0 and legend.x1 <= frame.x1
+    own = plotting.plot_speed(result)
+    own.get_figure().draw_without_rendering()
+    assert own.get_legend().get_window_extent().x0 >= own.get_window_extent().x1
+
+
+def test_a_time_range_without_samples_says_what_the_run_has() -> None:
+    """It failed with an IndexError."""
+    with pytest.raises(
+        ValueError,
+        match=r"holds no output sample: the run has samples from 0 to 10 s, every 0\.2 s",
+    ):
+        plotting.plot_coupling_forces(FakeResult(), time_range=(100.0, 200.0))

@@ -100,18 +100,12 @@ def _run(loaded, directory: Path, workers, scheduler, console):
 
 def _outputs(loaded, table) -> dict[str, bytes]:
     """The results tables, summary.json and figures, in memory."""
-    import io
-
     import matplotlib
 
     matplotlib.use("Agg")
-    from brakewave.studies import render_analysis
+    from brakewave.studies import study_outputs
 
-    parquet, csv = io.BytesIO(), io.StringIO()
-    table.to_parquet(parquet, index=False)
-    table.to_csv(csv, index=False)
-    payloads = {"results.parquet": parquet.getvalue(), "results.csv": csv.getvalue().encode()}
-    return payloads | render_analysis(table, loaded)
+    return study_outputs(loaded, table)
 
 
 def _report(loaded, run, paths, directory: Path) -> None:

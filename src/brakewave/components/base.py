@@ -19,6 +19,7 @@ from __future__ import annotations
 from types import NoneType
 from typing import Annotated, Any, get_args
 
+import numpy as np
 from pydantic import BaseModel, BeforeValidator, ConfigDict, model_validator
 
 from brakewave.units import QuantityType, UnitParseError, si_unit_label, to_si
@@ -34,7 +35,9 @@ __all__ = [
     "Pressure",
     "Speed",
     "Stiffness",
+    "Switch",
     "Time",
+    "WholeNumber",
     "public_fields",
     "quantity",
     "show",
@@ -72,6 +75,23 @@ Pressure = quantity("Pa")
 Stiffness = quantity("N/m")
 Damping = quantity("N*s/m")
 Fraction = quantity("")
+
+
+def _python_scalar(value: object) -> object:
+    """A numpy integer or boolean as the Python one (a sweep over ``np.arange`` hands them
+    out); anything else unchanged, for the field's own, strict, validation."""
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    return value
+
+
+WholeNumber = Annotated[int, BeforeValidator(_python_scalar)]
+"""An integer field that is validated strictly (2.0 or "2" is a mistake in a file) but takes
+numpy's integers from Python."""
+Switch = Annotated[bool, BeforeValidator(_python_scalar)]
+"""A true/false field, strict in the same way, that takes ``numpy.bool_``."""
 
 
 INTERNAL = {"internal": True}

@@ -69,7 +69,11 @@ class Vehicle(Component):
     resistance: Resistance = Field(default_factory=NoResistance)
     coupling: str = Field(
         "uic-buffers-110mm-screw-coupling",
-        description="Library name of the coupling at this vehicle's rear end.",
+        description=(
+            "Name of the coupling at this vehicle's rear end (library or the file's "
+            "[couplings] tables), read when a scenario file builds the train; a Train "
+            "built in Python takes its couplings from Train.couplings."
+        ),
     )
 
     @model_validator(mode="after")

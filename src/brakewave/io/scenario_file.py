@@ -149,6 +149,8 @@ from os import PathLike
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from brakewave.components import Coupling, Vehicle
 from brakewave.errors import ScenarioError
 from brakewave.io._types import TypeTables, layer
@@ -422,6 +424,8 @@ def _count(entry: dict[str, Any], origin: Origin) -> int:
     if "count" not in entry:
         return 1
     count = entry["count"]
+    if isinstance(count, np.integer):  # from Python: a sweep over numpy's integers
+        count = int(count)
     if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_VEHICLES:
         raise ScenarioError(
             "invalid vehicle count",

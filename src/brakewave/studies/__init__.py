@@ -12,6 +12,7 @@ from brakewave.studies.runner import (
     SchedulerError,
     StudyRun,
     run_study,
+    study_outputs,
     write_tables,
 )
 from brakewave.studies.spec import Study, load_study, parse_study
@@ -27,6 +28,7 @@ __all__ = [
     "parse_study",
     "render_analysis",
     "run_study",
+    "study_outputs",
     "summary",
     "variant",
     "write_tables",

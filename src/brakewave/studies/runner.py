@@ -72,6 +72,17 @@ class StudyRun:
     directory: Path
     computed: int
     reused: int
+    study: Study | None = None
+
+    def save(self) -> list[Path]:
+        """Write what ``brakewave study`` writes from the table into :attr:`directory`:
+        ``results.parquet``, ``results.csv``, ``summary.json`` and the figures
+        (:func:`study_outputs`), each file atomically; returns the paths."""
+        from brakewave.io.results_files import write_payloads
+
+        if self.study is None:
+            raise ValueError("this StudyRun has no study to summarise; use study_outputs()")
+        return write_payloads(self.directory, study_outputs(self.study, self.table))
 
 
 def chunk_ranges(study: Study) -> list[tuple[int, int]]:
@@ -247,7 +258,7 @@ def run_study(
             _remove_start(directory, existed, finished=False)
         raise
     table = assemble_table(directory)
-    return StudyRun(table, directory, len(todo), len(chunk_ranges(study)) - len(todo))
+    return StudyRun(table, directory, len(todo), len(chunk_ranges(study)) - len(todo), study)
 
 
 def _remove_start(directory: Path, existed: bool, *, finished: bool) -> None:
@@ -294,12 +305,25 @@ def assemble_table(directory: str | Path) -> pd.DataFrame:
     return table.sort_values("variant", kind="stable").reset_index(drop=True)
 
 
+def table_payloads(table: pd.DataFrame) -> dict[str, bytes]:
+    """``results.parquet`` and ``results.csv`` of a study table, in memory."""
+    parquet, csv = io.BytesIO(), io.StringIO()
+    table.to_parquet(parquet, index=False)
+    table.to_csv(csv, index=False)
+    return {"results.parquet": parquet.getvalue(), "results.csv": csv.getvalue().encode()}
+
+
+def study_outputs(study: Study, table: pd.DataFrame) -> dict[str, bytes]:
+    """Everything ``brakewave study`` writes, in memory (file name → content): the tables
+    (:func:`table_payloads`), ``summary.json`` and the figures
+    (:func:`~brakewave.studies.analysis.render_analysis`)."""
+    from brakewave.studies.analysis import render_analysis
+
+    return table_payloads(table) | render_analysis(table, study)
+
+
 def write_tables(directory: str | Path, table: pd.DataFrame) -> list[Path]:
     """Write ``results.parquet`` and ``results.csv`` atomically."""
-    directory = Path(directory)
-    csv = io.StringIO()
-    table.to_csv(csv, index=False)
-    return [
-        atomic_write(directory / "results.parquet", lambda f: table.to_parquet(f, index=False)),
-        atomic_write_bytes(directory / "results.csv", csv.getvalue().encode()),
-    ]
+    from brakewave.io.results_files import write_payloads
+
+    return write_payloads(directory, table_payloads(table))
