@@ -39,11 +39,7 @@ def scenario_text(scenario: Scenario) -> str:
     """A paragraph (HTML) describing the scenario: train, command, speed, track, model options."""
     train, command = scenario.train, scenario.brake_command
     kinds = Counter(brake_label(v) for v in train.vehicles)
-    transmission = (
-        f"electro-pneumatic command to every distributor after {fmt(command.ep_delay, '.2g')} s"
-        if command.transmission == "ep"
-        else f"pneumatic braking wave at {fmt(command.propagation_speed, ',.0f')} m/s"
-    )
+    valve = f"from the driver's brake valve in vehicle {command.position}"
     gradient = (
         "a gradient profile"
         if scenario.track.profile is not None
@@ -55,13 +51,51 @@ def scenario_text(scenario: Scenario) -> str:
         f"{train.n_vehicles} vehicles: {'; '.join(_groups(scenario))}.",
         f"Train length {fmt(train.length, ',.0f')} m, mass {fmt(train.mass, ',.1f', 1e3)} t "
         f"({', '.join(f'{n} {k}' for k, n in kinds.items())}).",
-        f"{command.kind.capitalize()} brake application at t = {fmt(command.time, '.2f')} s "
-        f"from the driver's brake valve in vehicle {command.position}, {transmission}.",
+        _command_text(command, valve),
         f"Initial speed {fmt(scenario.initial_speed * 3.6, ',.0f')} km/h on {gradient}; "
         f"running resistance {'on' if scenario.running_resistance else 'off'}.",
     ]
     description = f"<p><em>{esc(scenario.description)}</em></p>" if scenario.description else ""
     return description + "<p>" + " ".join(esc(s) for s in sentences) + "</p>"
+
+
+def _command_text(command, valve: str) -> str:
+    """The driver's command in words: the emergency application, or each step of a schedule
+    with its time, its brake-pipe reduction and the speed of its wave (service and release
+    steps travel at ``service_propagation_speed``, an emergency at ``propagation_speed``)."""
+    if command.transmission == "ep":
+        way = (
+            f"electro-pneumatic command to every distributor after {fmt(command.ep_delay, '.2g')} s"
+        )
+    else:
+        way = "pneumatic braking wave"
+    if command.kind != "schedule":
+        speed = (
+            ""
+            if command.transmission == "ep"
+            else f" at {fmt(command.propagation_speed, ',.0f')} m/s"
+        )
+        when = fmt(command.time, ".2f")
+        return f"Emergency brake application at t = {when} s {valve}, {way}{speed}."
+    steps = []
+    for step in command.schedule:
+        what = {
+            "emergency": "emergency",
+            "service": f"service, {fmt(step.reduction, '.3g', 1e5)} bar reduction",
+            "release": "full release"
+            if step.reduction == 0.0
+            else f"release to {fmt(step.reduction, '.3g', 1e5)} bar reduction",
+        }[step.action]
+        if step.rate is not None:
+            what += f" at {fmt(step.rate, '.3g', 1e5)} bar/s"
+        steps.append(f"{what} at t = {fmt(step.time, '.2f')} s")
+    speeds = (
+        ""
+        if command.transmission == "ep"
+        else f" (service and release at {fmt(command.service_propagation_speed, ',.0f')} m/s, "
+        f"emergency at {fmt(command.propagation_speed, ',.0f')} m/s)"
+    )
+    return f"Schedule of {len(steps)} commands {valve}: {'; '.join(steps)}; {way}{speeds}."
 
 
 def _vehicle_box(i: int, vehicle, x: float, y: float, valve: bool) -> str:

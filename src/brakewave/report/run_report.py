@@ -74,7 +74,7 @@ def notes_section(data: RunData) -> list[str]:
 def phase_markers(data: RunData) -> list[Marker]:
     """Braking-phase instants: command, first phase over (last vehicle), all brakes effective,
     all forces equal, stop."""
-    command = data.scenario.brake_command.time
+    command = data.scenario.brake_command.start_time  # a schedule's first step
     s = data.summary
     stop = s.get("stopping_time")
     return [
@@ -119,10 +119,12 @@ def _float(value: Any) -> float:
 def key_figures(data: RunData) -> str:
     """Cards with the headline numbers of the run."""
     s = data.summary
+    start = data.scenario.brake_command.start_time
+    since = f"after the command at {fmt(start, '.2f')} s" if start else "after the command"
     return cards(
         [
-            card("stopping distance", fmt(s["stopping_distance"], ",.1f", unit="m")),
-            card("stopping time", fmt(s["stopping_time"], ",.2f", unit="s")),
+            card("stopping distance", fmt(s["stopping_distance"], ",.1f", unit="m"), since),
+            card("stopping time", fmt(s["stopping_time"], ",.2f", unit="s"), since),
             card(
                 "max compression",
                 fmt(s["max_compression"], ",.1f", KN, "kN"),
@@ -139,7 +141,7 @@ def key_figures(data: RunData) -> str:
 def _where(summary: dict[str, Any], name: str) -> str:
     """ "coupling j at t s" for a peak, or "" when the train has no coupling."""
     j, t = summary.get(f"{name}_coupling"), summary.get(f"{name}_time")
-    return "" if j is None else f"coupling {j} at {fmt(t, '.2f')} s"
+    return "" if j is None else f"coupling {j} at t = {fmt(t, '.2f')} s"
 
 
 MAX_COUPLING_LINES = 30

@@ -183,3 +183,33 @@ def test_the_stroke_used_is_charted_and_older_directories_still_report(result, t
     older = render_run_data(run_data_from_directory(tmp_path))
     assert "<h2>Stroke used by the couplings</h2>" not in older
     assert "<h2>Peak forces along the train</h2>" in older
+
+
+def test_a_schedule_is_described_step_by_step_and_marked_from_its_first_step(tmp_path) -> None:
+    """The report said "Schedule brake application at t = 0.00 s … braking wave at 250 m/s"
+    for any schedule, and drew ① at 0 s and ⑤ at the stopping time, not after the first step."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.report.data import run_data_from_result
+    from brakewave.report.run_report import phase_markers
+
+    text = (
+        'name = "late"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        'count = 4\n[brake_command]\nkind = "schedule"\n[[brake_command.schedule]]\n'
+        'time = "5 s"\naction = "service"\nreduction = "1 bar"\n[[brake_command.schedule]]\n'
+        'time = "20 s"\naction = "release"\n[[brake_command.schedule]]\ntime = "30 s"\n'
+        'action = "emergency"\n'
+    )
+    result = bw.simulate(parse_scenario(text, file="late.toml"))
+    html = render_run_report(result)
+    assert (
+        "Schedule of 3 commands from the driver&#x27;s brake valve in vehicle 1: service, 1 bar "
+        "reduction at t = 5.00 s; full release at t = 20.00 s; emergency at t = 30.00 s; "
+        "pneumatic braking wave (service and release at 180 m/s, emergency at 250 m/s)."
+    ) in html
+    markers = phase_markers(run_data_from_result(result))
+    assert markers[0].x == 5.0
+    assert markers[-1].x == pytest.approx(5.0 + result.metrics.stopping_time)
+    assert "after the command at 5.00 s" in html
+    founding = render_run_report(bw.simulate("coaches-10x30t"))
+    assert "Emergency brake application at t = 0.00 s from the driver" in founding
+    assert "pneumatic braking wave at 250 m/s." in founding
