@@ -420,6 +420,7 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             "stop later. A track [adhesion] model with wheel-slide protection limits it "
             "(docs/brake-equipment.md)"
         )
+    notes += implausible_values(scenario)
     tolerance = (summary.get("provenance") or {}).get("tolerance")
     if tolerance is not None and tolerance > LOOSE_TOLERANCE:
         notes.append(
@@ -445,6 +446,65 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
     return notes
 
 
+LIGHTEST_VEHICLE = 1000.0
+"""[kg] A vehicle lighter than this is pointed out: rail vehicles weigh tonnes, and a mass
+written without a unit is read in kg (:func:`implausible_values`)."""
+WEAKEST_CYLINDER = 0.5e5
+"""[Pa] A maximum cylinder pressure below this (0.5 bar, against the usual 3.8 bar) is
+pointed out: a pressure written without a unit is read in Pa."""
+FASTEST_TRAIN = 350.0 / 3.6
+"""[m/s] 350 km/h, about the fastest trains in service: a higher initial speed is pointed
+out (a speed written without a unit is read in m/s)."""
+
+
+def implausible_values(scenario: Scenario) -> list[str]:
+    """Values no train has, which a number written without its unit gives (it is read in SI
+    units: 60 is 60 kg, 3.8 is 3.8 Pa, 100 is 100 m/s), in words: vehicles lighter than
+    :data:`LIGHTEST_VEHICLE`, maximum cylinder pressures below :data:`WEAKEST_CYLINDER`, an
+    initial speed above :data:`FASTEST_TRAIN`, and service steps whose reduction is below the
+    distributors' ``minimum_reduction`` (they apply no brake at all)."""
+    notes = []
+    vehicles = scenario.train.vehicles
+    light = [k for k, v in enumerate(vehicles, start=1) if v.mass_total < LIGHTEST_VEHICLE]
+    if light:
+        mass, many = vehicles[light[0] - 1].mass_total, len(light) > 1
+        notes.append(
+            f"vehicle{'s' if many else ''} {ranges(light)} weigh{'' if many else 's'} "
+            f"{'as little as ' if many else ''}{mass:g} kg, where rail vehicles weigh tonnes: a "
+            f'mass written without a unit is read in kg (write "{mass:g} t")'
+        )
+    braked = [(k, v) for k, v in enumerate(vehicles, start=1) if v.brake is not None]
+    weak = [k for k, v in braked if v.distributor.max_pressure < WEAKEST_CYLINDER]
+    if weak:
+        pressure = vehicles[weak[0] - 1].distributor.max_pressure
+        notes.append(
+            f"the maximum cylinder pressure of vehicle{'s' if len(weak) > 1 else ''} "
+            f"{ranges(weak)} is {pressure:g} Pa ({pressure / 1e5:.3g} bar; 3.8 bar is usual): a "
+            f'pressure written without a unit is read in Pa (write "{pressure:g} bar")'
+        )
+    if scenario.initial_speed > FASTEST_TRAIN:
+        speed = scenario.initial_speed
+        notes.append(
+            f"the initial speed is {speed * 3.6:,.0f} km/h, above the fastest trains' 350 km/h: "
+            f'a speed written without a unit is read in m/s (write "{speed:g} km/h")'
+        )
+    command = scenario.brake_command
+    least = min((v.distributor.minimum_reduction for _, v in braked), default=0.0)
+    for k, step in enumerate(command.schedule if command.kind == "schedule" else (), start=1):
+        if step.action == "service" and step.reduction < least:
+            hint = ""
+            if step.reduction < 0.01e5:
+                hint = " (a pressure written without a unit is read in Pa: "
+                hint += f'write "{step.reduction:g} bar")'
+
+            notes.append(
+                f"step {k} (service at {step.time:g} s) reduces the brake pipe by "
+                f"{step.reduction / 1e5:.3g} bar, less than the distributors' minimum_reduction of "
+                f"{least / 1e5:.3g} bar: it applies no brake{hint}"
+            )
+    return notes
+
+
 def not_stopped_note(result: Result) -> str | None:
     """Why a run has no stopping distance and time, in words (None if the train stopped): it
     was still moving at ``solver.max_time``, or, where every vehicle had stopped once, what
@@ -456,9 +516,17 @@ def not_stopped_note(result: Result) -> str | None:
     limit = f"solver.max_time = {scenario.solver.max_time:g} s"
     first_stops = result.metrics.vehicle_stopping_time
     if not all(math.isfinite(t) for t in first_stops):
+        if not np.any(np.asarray(result.brake_force) > 0.0):
+            return (
+                f"{scenario.name} had not stopped at {limit}: no brake applied at all, so there "
+                "is no stopping distance or time (the notes above may say why; a service step "
+                "below the distributors' minimum_reduction, or a drop slower than their "
+                "insensitivity, does not brake)"
+            )
         return (
             f"{scenario.name} had not stopped at {limit}: no stopping distance "
-            "or time (raise max_time in the [solver] table of the scenario file)"
+            "or time (raise max_time: in the [solver] table of the scenario file, or "
+            "scenario.updated(solver={'max_time': ...}) in Python)"
         )
     from brakewave.assembly import assemble
     from brakewave.physics.resistance import resistance_coefficients

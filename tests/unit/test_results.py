@@ -286,3 +286,50 @@ def test_the_peaks_say_how_much_of_the_stroke_each_coupling_used(result, tmp_pat
     summary = result.summary()
     assert summary["max_buffer_stroke_used"] == float(np.max(m.buffer_stroke_used)) > 0.0
     assert summary["max_draw_gear_stroke_used"] == float(np.max(m.draw_gear_stroke_used)) > 0.0
+
+
+def test_values_a_forgotten_unit_gives_are_pointed_out():
+    """Numbers without units are SI: `reduction = 1.0` (meant as bar) is 1 Pa and applied no
+    brake, `mass = 60` made 60 kg coaches, `max_pressure = 3.8` a brake of 3.8 Pa, all
+    without a word. The notes name the value and the unit it was read in."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.results import implausible_values
+
+    text = (
+        'name = "bare"\ninitial_speed = 100\n[[train]]\nvehicle = "coach-26m-disc"\ncount = 3\n'
+        'mass = 60\n[vehicles.weak]\nextends = "coach-26m-disc"\n[vehicles.weak.distributor]\n'
+        'max_pressure = 3.8\n[[train]]\nvehicle = "weak"\n[brake_command]\nkind = "schedule"\n'
+        '[[brake_command.schedule]]\ntime = 0\naction = "service"\nreduction = 1.0\n'
+        '[[brake_command.schedule]]\ntime = 5\naction = "service"\nreduction = "0.2 bar"\n'
+    )
+    notes = implausible_values(parse_scenario(text, file="bare.toml"))
+    assert notes == [
+        "vehicles 1–3 weigh as little as 60 kg, where rail vehicles weigh tonnes: a mass "
+        'written without a unit is read in kg (write "60 t")',
+        "the maximum cylinder pressure of vehicle 4 is 3.8 Pa (3.8e-05 bar; 3.8 bar is usual): "
+        'a pressure written without a unit is read in Pa (write "3.8 bar")',
+        "the initial speed is 360 km/h, above the fastest trains' 350 km/h: a speed written "
+        'without a unit is read in m/s (write "100 km/h")',
+        "step 1 (service at 0 s) reduces the brake pipe by 1e-05 bar, less than the "
+        "distributors' minimum_reduction of 0.3 bar: it applies no brake (a pressure written "
+        'without a unit is read in Pa: write "1 bar")',
+        "step 2 (service at 5 s) reduces the brake pipe by 0.2 bar, less than the distributors' "
+        "minimum_reduction of 0.3 bar: it applies no brake",
+    ]
+    for case, _ in bw.list_cases():
+        assert implausible_values(bw.load_scenario(case)) == [], case
+
+
+def test_a_train_that_never_braked_is_not_told_to_raise_max_time():
+    s = bw.load_scenario("coaches-10x30t").updated(
+        brake_command={
+            "kind": "schedule",
+            "schedule": [{"time": 0.0, "action": "service", "reduction": 0.2e5}],
+        },
+        running_resistance=False,
+        solver={"max_time": 20.0},
+    )
+    r = bw.simulate(s)
+    note = r.notes()[-1]
+    assert "no brake applied at all" in note and "raise max_time" not in note
+    assert any("it applies no brake" in n for n in r.notes())
