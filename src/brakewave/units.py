@@ -74,6 +74,7 @@ def to_si(value: object, unit: str) -> float:
         quantity = registry.Quantity(text)
     except Exception as exc:  # pint raises several unrelated types for bad strings
         raise UnitParseError(f"cannot read {value!r} as a quantity: {exc}") from None
+    _check_unambiguous(value, text, quantity)
     try:
         if unit:
             return float(quantity.to(unit).magnitude)
@@ -83,6 +84,25 @@ def to_si(value: object, unit: str) -> float:
             f"{value!r} has the wrong dimension: expected a quantity convertible to "
             f"{si_unit_label(unit)}"
         ) from None
+
+
+_AMBIGUOUS = {
+    "ton": (
+        "short_ton",
+        "'ton' is the US short ton (907.2 kg) to pint, not the metric tonne: write 't' or "
+        "'tonne' for 1000 kg (or 'short_ton' if that is meant)",
+    ),
+}
+"""pint's units whose everyday word a railway engineer means otherwise: the unit, the word
+that asks for it explicitly, and why it is refused without that word."""
+
+
+def _check_unambiguous(value: str, text: str, quantity: Any) -> None:
+    """Refuse a unit word pint reads otherwise than meant (:data:`_AMBIGUOUS`)."""
+    names = {name for name, _ in quantity.unit_items()}
+    for name, (explicit, why) in _AMBIGUOUS.items():
+        if name in names and explicit not in text:
+            raise UnitParseError(f"{value!r} is ambiguous: {why}")
 
 
 def si_unit_label(unit: str) -> str:

@@ -75,3 +75,15 @@ def test_registry_without_a_usable_cache_parses_the_definitions(tmp_path, monkey
     monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))
     registry = units._registry.__wrapped__()
     assert registry.Quantity("3.8 bar").to("Pa").magnitude == pytest.approx(3.8e5)
+
+
+@pytest.mark.parametrize("text", ["60 ton", "60 tons", "5 ton/m"])
+def test_ton_is_refused_as_ambiguous(text):
+    """pint reads "ton" as the US short ton: "60 ton" was 54.4 t, silently."""
+    with pytest.raises(UnitParseError, match="ambiguous: 'ton' is the US short ton.*write 't'"):
+        to_si(text, "kg" if "/" not in text else "kg/m")
+
+
+def test_tonnes_and_an_explicit_short_ton_are_read():
+    assert to_si("60 t", "kg") == to_si("60 tonne", "kg") == to_si("60 metric_ton", "kg") == 6e4
+    assert to_si("1 short_ton", "kg") == pytest.approx(907.18474)
