@@ -11,12 +11,14 @@ its classes, as in the scenario-file docs), from the top, joined by dots::
     track.gradient
     train.vehicles[3].mass              vehicle 3 (vehicles and couplings count from 1)
     train.vehicles[*].brake.pad_friction   every vehicle
+    train.vehicles[2-21].mass           vehicles 2 to 21 (both included): the wagons behind a
+                                        locomotive
     train.couplings[*].buffers.stiffness_1
     train.vehicles[*].distributor.filling_time
 
-``[k]`` picks item k (from 1) of a list, ``[*]`` every item. A path with ``[*]`` matches
-several values (:func:`locations`); the values are set alike or, for random draws with
-``per_item = true``, one each.
+``[k]`` picks item k (from 1) of a list, ``[j-k]`` items j to k, ``[*]`` every item. A path
+with ``[*]`` or ``[j-k]`` matches several values (:func:`locations`); the values are set alike
+or, for random draws with ``per_item = true``, one each.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from brakewave.units import QuantityType
 
 __all__ = ["FieldPath", "Location", "locations", "parse_path", "set_values"]
 
-_SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\*|[0-9]+)\])?$")
+_SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\*|[0-9]+(?:-[0-9]+)?)\])?$")
 
 #: One concrete location: keys and 0-based list indices into a scenario dump.
 Location = tuple[str | int, ...]
@@ -53,7 +55,8 @@ class FieldPath:
     text : str
         The path as written.
     parts : tuple
-        Keys (str), 0-based indices (int) and ``"*"`` for every item.
+        Keys (str), 0-based indices (int), ``"*"`` for every item and 0-based ``range``
+        objects for ``[j-k]``.
     unit : str or None
         SI unit of the field when it holds a quantity (``""`` for a fraction), else None.
     numeric : bool
@@ -63,9 +66,14 @@ class FieldPath:
     """
 
     text: str
-    parts: tuple[str | int, ...]
+    parts: tuple[str | int | range, ...]
     unit: str | None
     numeric: bool
+
+    @property
+    def many(self) -> bool:
+        """Whether the path can match several values (``[*]`` or ``[j-k]``)."""
+        return any(part == "*" or isinstance(part, range) for part in self.parts)
 
 
 def parse_path(text: object, file: str, field: str) -> FieldPath:
@@ -91,8 +99,23 @@ def parse_path(text: object, file: str, field: str) -> FieldPath:
             )
         name, index = match.groups()
         parts.append(name)
-        if index is not None:
-            parts.append("*" if index == "*" else int(index) - 1)
+        if index is None:
+            continue
+        if index == "*":
+            parts.append("*")
+        elif "-" in index:
+            first, last = (int(k) for k in index.split("-"))
+            if not 1 <= first <= last:
+                raise ScenarioError(
+                    f"empty or reversed range [{index}] in {segment!r}",
+                    file=file,
+                    field=field,
+                    value=text,
+                    valid="[j-k] with 1 ≤ j ≤ k (items j to k, both included)",
+                )
+            parts.append(range(first - 1, last))
+        else:
+            parts.append(int(index) - 1)
     info = _field_info(parts, text, file, field)
     unit = _unit(info)
     numeric = unit is not None or info.annotation in (float, int)
@@ -160,6 +183,16 @@ def locations(data: Mapping[str, Any], path: FieldPath, file: str, field: str) -
                 )
             if part == "*":
                 expanded += [(*location, k) for k in range(len(node))]
+            elif isinstance(part, range):
+                if part.stop > len(node):
+                    raise ScenarioError(
+                        f"range [{part.start + 1}-{part.stop}] beyond the end at {_show(location)}",
+                        file=file,
+                        field=field,
+                        value=path.text,
+                        valid=f"items within 1 … {len(node)}",
+                    )
+                expanded += [(*location, k) for k in part]
             elif isinstance(part, int) and not 0 <= part < len(node):
                 raise ScenarioError(
                     f"index out of range at {_show(location)}",

@@ -455,10 +455,13 @@ def _random_parameter(
 
 
 def _per_item(table, path: FieldPath, file: str, prefix: str) -> bool:
-    if "*" not in path.parts:
+    if not path.many:
         if "per_item" in table:
             raise _error(
-                "'per_item' needs a path with [*]", file, f"{prefix}per_item", table["per_item"]
+                "'per_item' needs a path with [*] or [j-k]",
+                file,
+                f"{prefix}per_item",
+                table["per_item"],
             )
         return False
     value = table.get("per_item")

@@ -141,3 +141,30 @@ def test_max_jerk_ends_at_each_vehicle_s_first_stop() -> None:
     never_held = np.zeros_like(stuck)
     assert max_jerk(t, a, never_held, v) == pytest.approx(2.0)
     assert max_jerk(t, a, never_held) == pytest.approx(40.0)  # without the speeds: all of it
+
+
+def test_a_range_of_vehicles_leaves_the_locomotive_alone() -> None:
+    """``[*]`` drew the 120 t locomotive's mass with the coaches' (50–70 t): ``[2-10]``
+    draws the coaches only, one each with ``per_item``."""
+    text = (
+        'base = "loco120-9x30t"\nseed = 3\nsamples = 2\n[[random]]\n'
+        'field = "train.vehicles[2-10].mass"\ndistribution = "uniform"\nlow = "50 t"\n'
+        'high = "70 t"\nper_item = true\n'
+    )
+    study = parse_study(text, file="s.toml", directory=Path("."))
+    columns, scenario = variant(study, 1)
+    masses = [v.mass for v in scenario.train.vehicles]
+    assert masses[0] == 120e3 and all(50e3 <= m <= 70e3 for m in masses[1:])
+    assert sorted(k for k in columns if k.startswith("train")) == sorted(
+        f"train.vehicles[{k}].mass" for k in range(2, 11)
+    )
+    with pytest.raises(ScenarioError, match=r"range \[2-11\] beyond the end.*1 … 10"):
+        parse_study(text.replace("2-10", "2-11"), file="s.toml", directory=Path("."))
+    shared = text.replace("per_item = true", "per_item = false")
+    masses = [
+        v.mass
+        for v in variant(parse_study(shared, file="s.toml", directory=Path(".")), 0)[
+            1
+        ].train.vehicles
+    ]
+    assert masses[0] == 120e3 and len(set(masses[1:])) == 1
