@@ -183,11 +183,36 @@ def _load(name_or_path: str) -> Any:
         raise UserError(f"{name_or_path}: {error.strerror or error}") from error
 
 
+_COMPILING = (
+    "compiling brakewave's kernels: the first run on a machine (or after an upgrade) takes "
+    "20–60 s; later runs load them from the disk cache"
+)
+_said_compiling = False
+
+
+def _say_if_compiling(engine: str) -> None:
+    """Say once on stderr that the kernels are being compiled when numba's disk cache holds
+    none for this engine (a first run is otherwise silent for up to a minute)."""
+    global _said_compiling
+    from brakewave.numerics.compile import is_cached
+    from brakewave.physics.motion import evaluate_samples
+
+    kernels = [evaluate_samples]
+    if engine == "fast":
+        from brakewave.engines.fast import integrate
+
+        kernels.append(integrate)
+    if not _said_compiling and any(is_cached(k) is False for k in kernels):
+        stderr.print(_COMPILING, markup=False)
+        _said_compiling = True
+
+
 def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> Any:
     """Simulate with a status line on stderr; map errors to exit codes."""
     import brakewave
     from brakewave.errors import IntegrationError, ScenarioError
 
+    _say_if_compiling(engine.value if engine else scenario.solver.engine)
     try:
         with stderr.status(f"Simulating {scenario.name} …"):
             return brakewave.simulate(

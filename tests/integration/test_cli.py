@@ -485,3 +485,22 @@ def test_a_brake_that_needs_more_adhesion_than_a_wet_rail_is_pointed_out(runner)
     for case in ("coaches-10x30t", "coaches-10x30t-wsp"):
         outcome = runner.invoke(app, ["run", case, "-o", case])
         assert outcome.exit_code == 0 and "adhesion, more than" not in outcome.stderr
+
+
+def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
+    """A machine's first run was silent for up to a minute while numba compiled; it now says
+    so, once, when the disk cache holds no kernels for the current sources."""
+    from brakewave import cli
+    from brakewave.numerics import compile as compiling
+    from brakewave.physics.motion import evaluate_samples
+
+    assert compiling.is_cached(evaluate_samples) is True  # compiled (and cached) by now
+    monkeypatch.setattr(cli, "_said_compiling", False)
+    outcome = runner.invoke(app, ["run", "-o", "warm"])
+    assert outcome.exit_code == 0 and "compiling" not in outcome.stderr
+    monkeypatch.setattr(compiling, "is_cached", lambda dispatcher: False)
+    outcome = runner.invoke(app, ["run", "-o", "cold"])
+    assert outcome.exit_code == 0
+    assert "compiling brakewave's kernels: the first run on a machine" in " ".join(
+        outcome.stderr.split()
+    )

@@ -7,6 +7,9 @@
 
 from __future__ import annotations
 
+import signal
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated
 
@@ -17,6 +20,13 @@ from brakewave.commands import output_path
 __all__ = ["register"]
 
 _OUTPUT_ROOT = Path("brakewave-output")
+#: Exit code after SIGTERM: 128 + 15, what a shell reports for a process killed by it.
+TERMINATED_EXIT_CODE = 128 + 15
+
+
+class _Terminated(BaseException):
+    """SIGTERM arrived while the study ran (a BaseException, like KeyboardInterrupt, so that
+    no ``except Exception`` on the way swallows it)."""
 
 
 def register(app: typer.Typer) -> None:
@@ -62,7 +72,15 @@ def study(
     _check_output(directory, "study")
     stderr.print(f"study {loaded.name}: {count(loaded):,} variants", markup=False)
     try:
-        run = _run(loaded, directory, workers, scheduler, stderr)
+        with _sigterm_stops():
+            run = _run(loaded, directory, workers, scheduler, stderr)
+    except _Terminated:
+        stderr.print(
+            "error: terminated; the finished chunks are kept: run the same command again to "
+            "resume",
+            markup=False,
+        )
+        raise typer.Exit(TERMINATED_EXIT_CODE) from None
     except (ResumeError, ScenarioError, SchedulerError) as error:
         raise UserError(str(error)) from error
     except OSError as error:
@@ -74,6 +92,29 @@ def study(
 
         payloads |= report_payload(render_study_report(run.table, summary(run.table, loaded)))
     _report(loaded, run, _write(directory, payloads), directory)
+
+
+@contextmanager
+def _sigterm_stops() -> Iterator[None]:
+    """While the study runs, SIGTERM (``kill PID``) stops it as Ctrl-C does: raised as
+    :class:`_Terminated` in the main thread, so that the worker processes are terminated and
+    the finished chunks kept (rather than the process dying at once with its workers left
+    behind). A second SIGTERM kills at once. The previous handler is restored afterwards;
+    nothing is installed outside the main thread (``signal`` refuses it there)."""
+
+    def handler(signum, frame) -> None:
+        signal.signal(signal.SIGTERM, previous)  # a second SIGTERM acts as before
+        raise _Terminated
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread of the main interpreter
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _run(loaded, directory: Path, workers, scheduler, console):

@@ -54,7 +54,7 @@ from typing import Any
 
 import numba
 
-__all__ = ["FASTMATH", "kernel", "source_fingerprint"]
+__all__ = ["FASTMATH", "is_cached", "kernel", "source_fingerprint"]
 
 FASTMATH = {"nsz"}
 """A set, as numba requires (it is copied into each kernel's options; do not modify it)."""
@@ -81,6 +81,18 @@ def _key_cache_on_sources(dispatcher: Any, source: Path) -> None:
     if index is None or not hasattr(index, "_source_stamp") or not source.is_file():
         return
     index._source_stamp = (index._source_stamp, source_fingerprint(source))
+
+
+def is_cached(dispatcher: Any) -> bool | None:
+    """Whether numba's disk cache holds a compiled ``dispatcher`` for the current sources
+    (its index is there and carries this :func:`source_fingerprint`), so that the first call
+    loads it instead of compiling for tens of seconds; None where numba's cache does not
+    tell (the command line then says nothing)."""
+    index = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    try:
+        return bool(index._load_index())
+    except Exception:  # a numba without this (private) index: unknown
+        return None
 
 
 @functools.cache

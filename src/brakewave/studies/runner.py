@@ -20,11 +20,12 @@ import io
 import json
 import logging
 import os
+import threading
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
 from dataclasses import dataclass
-from multiprocessing import get_context
+from multiprocessing import get_context, parent_process
 from pathlib import Path
 
 import pandas as pd
@@ -103,6 +104,24 @@ def compute_chunk(study: Study, first: int, stop: int) -> pd.DataFrame:
 def _worker_init(study: Study) -> None:
     global _STUDY
     _STUDY = study
+    _exit_with_parent()
+
+
+def _exit_with_parent() -> None:
+    """End this worker process as soon as its parent is gone, whatever killed the parent
+    (SIGKILL, a crash): a daemon thread waits on the parent's sentinel (a pipe that closes,
+    or on Windows the parent's process handle) and exits. Otherwise an orphaned worker would
+    wait forever for tasks on a queue it holds open itself (and keep the resource tracker
+    alive). A no-op outside a multiprocessing child."""
+    parent = parent_process()
+    if parent is None:
+        return
+
+    def watch() -> None:
+        parent.join()  # returns once the parent process has ended
+        os._exit(1)
+
+    threading.Thread(target=watch, name="brakewave-parent-watch", daemon=True).start()
 
 
 def _worker_chunk(first: int, stop: int) -> pd.DataFrame:
@@ -168,13 +187,33 @@ def _local(study: Study, chunks, workers: int) -> Iterator[tuple[int, pd.DataFra
         return
     context = get_context("spawn")  # fresh interpreters: no inherited threads or locks
     with ProcessPoolExecutor(workers, context, _worker_init, (study,)) as pool:
-        futures = {pool.submit(_worker_chunk, first, stop): first for first, stop in chunks}
+        futures = {}
         try:
+            for first, stop in chunks:
+                futures[pool.submit(_worker_chunk, first, stop)] = first
             for future in as_completed(futures):
                 yield futures[future], future.result()
+        except BaseException:  # interrupted (Ctrl-C, SIGTERM), stopped early, or a task failed
+            _stop_workers(pool)  # not waiting for the chunks running: nobody would write them
+            raise
         finally:
             for future in futures:
                 future.cancel()
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """Cancel the pending tasks of ``pool`` and terminate its worker processes now
+    (``ProcessPoolExecutor.terminate_workers`` of Python 3.14, done alike before it)."""
+    terminate = getattr(pool, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    processes = dict(getattr(pool, "_processes", None) or {})
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes.values():
+        with contextlib.suppress(ValueError, OSError):  # closed, or already gone
+            if process.is_alive():
+                process.terminate()
 
 
 def _dask(study: Study, chunks, address: str) -> Iterator[tuple[int, pd.DataFrame]]:
