@@ -266,7 +266,7 @@ def test_a_train_still_moving_at_max_time_is_pointed_out(runner, tmp_path) -> No
     assert outcome.exit_code == 0, outcome.output
     note = " ".join(outcome.stderr.split())
     assert "note: short had not stopped at solver.max_time = 5 s" in note
-    assert "max_time in the [solver] table" in note
+    assert "raise max_time: in the [solver] table of the scenario file" in note
     done = runner.invoke(app, ["run", "-o", "founding"])
     assert done.exit_code == 0 and "had not stopped" not in done.stderr
 

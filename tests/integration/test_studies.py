@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 import brakewave
-from brakewave.studies import parse_study, run_study
+from brakewave.studies import parse_study, run_study, runner
 
 TEXT = """
 name = "small"
@@ -124,3 +124,81 @@ def test_a_study_run_saves_what_the_command_writes(tmp_path) -> None:
     assert done.exit_code == 0, done.output
     for name in ("results.csv", "summary.json"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+
+
+def _processes() -> dict[int, tuple[int, str, str]]:
+    """Every process of /proc: pid → (parent pid, start time, state)."""
+    found = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rpartition(")")[2].split()
+            except OSError:  # ended meanwhile
+                continue
+            found[int(entry.name)] = (int(fields[1]), fields[19], fields[0])
+    return found
+
+
+def _alive(started: dict[int, str]) -> list[int]:
+    """The processes of ``started`` (pid → start time) still running (not zombies, and not
+    another process that took the pid)."""
+    now = _processes()
+    return [
+        pid
+        for pid, start in started.items()
+        if pid in now and now[pid][1] == start and now[pid][2] not in "ZX"
+    ]
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="finds processes in /proc")
+def test_sigterm_stops_the_workers(tmp_path) -> None:
+    """`kill PID` (SIGTERM) of `brakewave study --workers 2` killed the command alone: its
+    spawned workers and the resource tracker waited forever, orphaned. Now the command stops
+    them, says so, exits with 128 + 15 and keeps the finished chunks for a resume."""
+    path, study = _study(tmp_path, samples=500, chunk=5)  # 1000 variants, 200 chunks
+    out = tmp_path / "out"
+    env = {**os.environ, "PYTHONPATH": str(Path(brakewave.__file__).parents[1])}
+    command = [sys.executable, "-m", "brakewave.cli", "study", str(path), "-o", str(out)]
+    log = tmp_path / "stderr.txt"
+    with log.open("wb") as stderr:
+        process = subprocess.Popen(
+            [*command, "--workers", "2"], env=env, stderr=stderr, stdout=subprocess.DEVNULL
+        )
+    children: dict[int, str] = {}  # pid → start time
+    try:
+        deadline = time.monotonic() + 600  # generous: a cold compile cache alone takes a minute
+        while process.poll() is None and time.monotonic() < deadline:
+            children = {
+                pid: start
+                for pid, (parent, start, _) in _processes().items()
+                if parent == process.pid
+            }
+            workers = [
+                pid
+                for pid in children
+                if b"spawn_main" in Path(f"/proc/{pid}/cmdline").read_bytes()
+            ]
+            if len(workers) == 2 and any(out.glob("chunks/chunk-*.parquet")):
+                break
+            time.sleep(0.01)
+        process.send_signal(signal.SIGTERM)
+        code = process.wait(timeout=60)
+        grace = time.monotonic() + 5
+        while _alive(children) and time.monotonic() < grace:
+            time.sleep(0.05)
+        survivors = _alive(children)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.wait()
+        for pid in _alive(children):  # leave nothing behind, even when the test fails
+            os.kill(pid, signal.SIGKILL)
+    printed = log.read_text(errors="replace")
+    assert len(children) >= 3, printed  # the two workers and the resource tracker
+    assert survivors == [], f"processes left running after SIGTERM: {survivors}"
+    assert code == 128 + signal.SIGTERM, f"exit code {code}; it printed {printed}"
+    assert "error: terminated" in printed
+    done = sorted(out.glob("chunks/chunk-*.parquet"))
+    assert 1 <= len(done) < 200 and (out / "study.json").exists()
+    assert all(len(pd.read_parquet(chunk)) == 5 for chunk in done)  # whole chunks only
+    assert len(runner.missing_chunks(study, out)) == 200 - len(done)  # a resume computes the rest

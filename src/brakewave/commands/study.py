@@ -75,11 +75,7 @@ def study(
         with _sigterm_stops():
             run = _run(loaded, directory, workers, scheduler, stderr)
     except _Terminated:
-        stderr.print(
-            "error: terminated; the finished chunks are kept: run the same command again to "
-            "resume",
-            markup=False,
-        )
+        typer.echo("error: terminated; run the same command again to resume", err=True)
         raise typer.Exit(TERMINATED_EXIT_CODE) from None
     except (ResumeError, ScenarioError, SchedulerError) as error:
         raise UserError(str(error)) from error

@@ -25,7 +25,7 @@ import annotated_types as at
 from pydantic import BaseModel, ValidationError
 from pydantic.fields import FieldInfo
 
-from brakewave.components.base import FieldError, public_fields
+from brakewave.components.base import _ALONGSIDE, FieldError, public_fields
 from brakewave.errors import ScenarioError
 from brakewave.units import QuantityType, si_unit_label
 
@@ -405,13 +405,26 @@ def valid_range(metadata: Iterable[object], unit: str) -> str:
     >>> valid_range([at.Ge(ge=0.0), at.Le(le=1.0)], "")
     '0 … 1'
     >>> valid_range([at.Gt(gt=0.0), at.Le(le=1.0e6)], "kg")
-    '> 0 kg and ≤ 1e+06 kg'
+    '> 0 kg and ≤ 1e+06 kg (> 0 t and ≤ 1000 t)'
+    >>> valid_range([at.Ge(ge=0.0), at.Le(le=5.0e5)], "Pa")
+    '0 … 500000 Pa (0 … 5 bar)'
     """
+    text = _bounds(metadata, unit, 1.0)
+    alongside = _ALONGSIDE.get(unit)
+    if alongside is None or not text:
+        return text
+    label, factor = alongside
+    usual = _bounds(metadata, label, factor)
+    return f"{text} ({usual})" if usual else text
+
+
+def _bounds(metadata: Iterable[object], unit: str, factor: float) -> str:
+    """The bounds of :func:`valid_range` in ``unit``, an SI unit's ``factor`` in size."""
     suffix = f" {unit}" if unit else ""
-    lower = [(">", m.gt) for m in metadata if isinstance(m, at.Gt)]
-    lower += [("≥", m.ge) for m in metadata if isinstance(m, at.Ge)]
-    upper = [("<", m.lt) for m in metadata if isinstance(m, at.Lt)]
-    upper += [("≤", m.le) for m in metadata if isinstance(m, at.Le)]
+    lower = [(">", m.gt / factor) for m in metadata if isinstance(m, at.Gt)]
+    lower += [("≥", m.ge / factor) for m in metadata if isinstance(m, at.Ge)]
+    upper = [("<", m.lt / factor) for m in metadata if isinstance(m, at.Lt)]
+    upper += [("≤", m.le / factor) for m in metadata if isinstance(m, at.Le)]
     if len(lower) == 1 and len(upper) == 1 and lower[0][0] == "≥" and upper[0][0] == "≤":
         return f"{lower[0][1]:g} … {upper[0][1]:g}{suffix}"
     return " and ".join(f"{op} {bound:g}{suffix}" for op, bound in lower + upper)

@@ -187,23 +187,20 @@ def _local(study: Study, chunks, workers: int) -> Iterator[tuple[int, pd.DataFra
         return
     context = get_context("spawn")  # fresh interpreters: no inherited threads or locks
     with ProcessPoolExecutor(workers, context, _worker_init, (study,)) as pool:
-        futures = {}
         try:
-            for first, stop in chunks:
-                futures[pool.submit(_worker_chunk, first, stop)] = first
+            futures = {pool.submit(_worker_chunk, first, stop): first for first, stop in chunks}
             for future in as_completed(futures):
                 yield futures[future], future.result()
-        except BaseException:  # interrupted (Ctrl-C, SIGTERM), stopped early, or a task failed
-            _stop_workers(pool)  # not waiting for the chunks running: nobody would write them
+        except BaseException:  # interrupted (Ctrl-C, SIGTERM), closed early, or a task failed
+            _stop_workers(pool)  # the chunks running not awaited: nobody would write them
             raise
-        finally:
-            for future in futures:
-                future.cancel()
 
 
 def _stop_workers(pool: ProcessPoolExecutor) -> None:
     """Cancel the pending tasks of ``pool`` and terminate its worker processes now
-    (``ProcessPoolExecutor.terminate_workers`` of Python 3.14, done alike before it)."""
+    (``ProcessPoolExecutor.terminate_workers`` of Python 3.14, done alike before it). The
+    pool's own thread cancels the tasks: cancelling them here as well could race with its
+    marking them failed once a worker is gone (an InvalidStateError in that thread on 3.11)."""
     terminate = getattr(pool, "terminate_workers", None)
     if terminate is not None:
         terminate()

@@ -436,7 +436,7 @@ def test_entries_are_counted_from_one(load: Load) -> None:
     )
     assert error.field == "train[2].mass"
     assert error.value == "0 t"
-    assert error.valid == "> 0 kg and ≤ 1e+06 kg"
+    assert error.valid == "> 0 kg and ≤ 1e+06 kg (> 0 t and ≤ 1000 t)"
 
 
 def test_unbraked_vehicle(load):
