@@ -158,3 +158,20 @@ def _rebuilt(directory, target) -> str:
     result = CliRunner().invoke(app, ["report", str(directory), "-o", str(target)])
     assert result.exit_code == 0, result.output
     return target.read_text()
+
+
+def test_a_report_into_a_new_directory_is_written_and_below_a_file_refused(
+    run_dir, tmp_path
+) -> None:
+    """`-o new/dir/r.html` failed with exit code 1 (an OS error) where run and study make
+    their directories; below a file it is a user mistake: exit 2, one line."""
+    target = tmp_path / "new" / "dir" / "r.html"
+    result = CliRunner().invoke(app, ["report", str(run_dir), "-o", str(target)])
+    assert result.exit_code == 0, result.output
+    assert target.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+    (tmp_path / "a-file").write_text("x")
+    result = CliRunner().invoke(
+        app, ["report", str(run_dir), "-o", str(tmp_path / "a-file" / "r.html")]
+    )
+    assert result.exit_code == 2
+    assert "a-file: output path exists and is not a directory" in " ".join(result.output.split())

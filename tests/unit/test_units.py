@@ -80,7 +80,7 @@ def test_registry_without_a_usable_cache_parses_the_definitions(tmp_path, monkey
 @pytest.mark.parametrize("text", ["60 ton", "60 tons", "5 ton/m"])
 def test_ton_is_refused_as_ambiguous(text):
     """pint reads "ton" as the US short ton: "60 ton" was 54.4 t, silently."""
-    with pytest.raises(UnitParseError, match="ambiguous: 'ton' is the US short ton.*write 't'"):
+    with pytest.raises(UnitParseError, match=r"ambiguous: 'ton' is the US short ton.*write 't'"):
         to_si(text, "kg" if "/" not in text else "kg/m")
 
 

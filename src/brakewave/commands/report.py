@@ -34,7 +34,7 @@ def report(
     ] = None,
 ) -> None:
     """Write a self-contained HTML report of a run or a study from its output directory."""
-    from brakewave.cli import RunFailure, UserError, stdout
+    from brakewave.cli import RunFailure, UserError, _check_output, stdout
     from brakewave.io.results_files import atomic_write_bytes
     from brakewave.report import REPORT_FILE, render_run_data, run_data_from_directory
     from brakewave.report.data import ReportInputError
@@ -46,6 +46,7 @@ def report(
     target = output if output is not None else directory / REPORT_FILE
     if target.is_dir():
         raise UserError(f"{target}: is a directory")
+    _check_output(target.parent)  # a file where its directory should be, no permission: exit 2
     try:
         html = (
             _study_report(directory)
@@ -55,6 +56,7 @@ def report(
     except ReportInputError as error:
         raise UserError(str(error)) from error
     try:
+        target.parent.mkdir(parents=True, exist_ok=True)  # as run and study make theirs
         atomic_write_bytes(target, html.encode("utf-8"))
     except OSError as error:
         raise RunFailure(f"cannot write {target}: {error.strerror or error}") from error
