@@ -57,7 +57,9 @@ class ScenarioError(BrakewaveError, ValueError):
         if self.field:
             where.append(f"field '{self.field}'")
         text = ": ".join([", ".join(where), self.message]) if where else self.message
-        if self.value is not None:
+        if isinstance(self.value, bool):  # as a file writes it
+            text += f" (got {str(self.value).lower()})"
+        elif self.value is not None:
             text += f" (got {self.value!r})"
         if self.valid:
             text += f"; valid: {self.valid}"

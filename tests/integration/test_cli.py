@@ -504,3 +504,32 @@ def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
     assert "compiling brakewave's kernels: the first run on a machine" in " ".join(
         outcome.stderr.split()
     )
+
+
+def test_small_mistakes_get_pointed_messages(runner, tmp_path) -> None:
+    """A file name in the wrong case got no "did you mean", a scenario given to `study` was
+    told of an unknown key 'initial_speed', a study's quantity of the wrong dimension named
+    no valid range, and a boolean was echoed as Python's True."""
+    (tmp_path / "freight-G.toml").write_text(
+        'name = "f"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+    )
+    for name in ("freight-g.toml", "fraight-G.toml"):
+        outcome = runner.invoke(app, ["run", name])
+        assert outcome.exit_code == 2
+        assert "file not found; did you mean 'freight-G.toml'?" in outcome.output
+    outcome = runner.invoke(app, ["study", "freight-G.toml"])
+    assert outcome.exit_code == 2
+    assert "this is a scenario file, not a study: a study names its base scenario" in " ".join(
+        outcome.output.split()
+    )
+    (tmp_path / "st.toml").write_text(
+        'base = "coaches-10x30t"\n[[random]]\nfield = "initial_speed"\n'
+        'distribution = "normal"\nmean = "250 km"\nstd = 3\n'
+    )
+    outcome = runner.invoke(app, ["study", "st.toml"])
+    assert outcome.exit_code == 2 and "valid: a quantity in m/s" in outcome.output
+    (tmp_path / "b.toml").write_text(
+        'name = "b"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\nmass = true\n'
+    )
+    outcome = runner.invoke(app, ["run", "b.toml"])
+    assert outcome.exit_code == 2 and "(got true)" in outcome.output

@@ -103,7 +103,7 @@ def _sigterm_stops() -> Iterator[None]:
         raise _Terminated
 
     try:
-        previous = signal.signal(signal.SIGTERM, handler)
+        previous = signal.signal(signal.SIGTERM, handler) or signal.SIG_DFL  # None: not Python's
     except ValueError:  # not the main thread of the main interpreter
         yield
         return

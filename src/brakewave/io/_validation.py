@@ -15,6 +15,7 @@ Indices in field names count from 1, as the vehicles of a train do.
 from __future__ import annotations
 
 import difflib
+import pathlib
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -85,6 +86,18 @@ def did_you_mean(word: object, choices: Iterable[str]) -> str:
     matches = difflib.get_close_matches(str(word), choices, n=1, cutoff=0.6)
     matches += [c for c in choices if str(word) and str(word) in c]  # a shortened name
     return f"; did you mean {matches[0]!r}?" if matches else ""
+
+
+def missing_file(path: pathlib.Path) -> str:
+    """ "file not found", with the closest name among the ``.toml`` files beside it (a
+    different case, a typo)."""
+    try:
+        near = sorted(p.name for p in path.parent.glob("*.toml") if p.is_file())
+    except OSError:
+        near = []
+    close = [n for n in near if n.lower() == path.name.lower()]  # freight-g.toml: freight-G.toml
+    hint = f"; did you mean {close[0]!r}?" if close else did_you_mean(path.name, near)
+    return "file not found" + hint
 
 
 def check_keys(table: Mapping[str, Any], allowed: Iterable[str], origin: Origin) -> None:

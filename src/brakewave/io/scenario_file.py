@@ -154,7 +154,7 @@ import numpy as np
 from brakewave.components import Coupling, Vehicle
 from brakewave.errors import ScenarioError
 from brakewave.io._types import TypeTables, layer
-from brakewave.io._validation import Origin, check_keys, validate
+from brakewave.io._validation import Origin, check_keys, missing_file, validate
 from brakewave.io.library import (
     CASE_PREFIX,
     case_file,
@@ -241,7 +241,7 @@ def _read_file(path: Path) -> str:
                 "without .toml to load it",
                 file=str(path),
             )
-        raise ScenarioError("file not found", file=str(path))
+        raise ScenarioError(missing_file(path), file=str(path))
     if not path.is_file():
         raise ScenarioError("not a file", file=str(path))
     try:

@@ -18,14 +18,14 @@ from pathlib import Path
 from typing import Any
 
 from brakewave.errors import ScenarioError
-from brakewave.io._validation import Origin, check_keys, validate
+from brakewave.io._validation import Origin, check_keys, missing_file, validate
 from brakewave.io.library import case_file, parse_toml
 from brakewave.io.scenario_file import scenario_from_document
 from brakewave.scenario import Scenario
 from brakewave.studies.evaluate import METRICS
 from brakewave.studies.paths import FieldPath, locations, parse_path, set_values
 from brakewave.studies.variants import DISTRIBUTIONS, count
-from brakewave.units import UnitParseError, to_si
+from brakewave.units import UnitParseError, si_unit_label, to_si
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
@@ -149,7 +149,9 @@ def load_study(path: str | Path) -> Study:
     """Read and check the study file ``path``."""
     path = Path(path)
     if not path.is_file():
-        raise ScenarioError("file not found" if not path.exists() else "not a file", file=str(path))
+        raise ScenarioError(
+            missing_file(path) if not path.exists() else "not a file", file=str(path)
+        )
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -164,6 +166,13 @@ def parse_study(text: str, *, file: str, directory: Path, default_name: str = "s
     """
     document = parse_toml(text, file)
     top = Origin(file)
+    if "base" not in document and {"train", "initial_speed"} & set(document):
+        raise ScenarioError(
+            "this is a scenario file, not a study: a study names its base scenario with "
+            "base = (a packaged case or a scenario file) and varies it with [[grid]], "
+            "[[random]] or [[composition]] tables (docs/studies.md)",
+            file=file,
+        )
     check_keys(document, _TOP_KEYS, top)
     base_document, base_label, base_name = _base_document(document, file, directory)
     compositions = _compositions(document, base_document, base_label, base_name, file)
@@ -237,7 +246,7 @@ def _convert(value: object, unit: str, file: str, field: str) -> float:
     try:
         result = to_si(value, unit)
     except UnitParseError as exc:
-        raise _error(str(exc), file, field, value) from None
+        raise _error(str(exc), file, field, value, f"a quantity in {si_unit_label(unit)}") from None
     if not math.isfinite(result):
         raise _error("expected a finite value", file, field, value)
     return result
