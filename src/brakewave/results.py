@@ -75,6 +75,12 @@ class Result:
 
     Attributes
     ----------
+    scenario : Scenario
+        The resolved scenario that ran (with the engine and tolerance that ran).
+    engine : str
+        ``"fast"`` or ``"scipy"``.
+    tolerance : float
+        Relative tolerance of the run [-].
     time : ndarray, shape (nt,)
         Output times [s].
     position, speed, acceleration : ndarray, shape (nt, n)
@@ -94,6 +100,12 @@ class Result:
         then adhesion-limited).
     metrics : Metrics
         Stopping distance and time, peaks, braking phases, energy audit.
+    stats : SolverStats
+        The integrator's work: accepted and rejected steps, right-hand-side evaluations,
+        wall time [s] and status.
+    provenance : dict
+        What produced the run (:func:`provenance`): package and library versions, engine,
+        tolerance, seed and the resolved scenario, as in ``summary.json``.
     """
 
     scenario: Scenario
@@ -325,13 +337,16 @@ class Result:
         return plot_acceleration(self, ax=ax)
 
     def plot_braking_curve(self, ax=None):
-        """Speed of the front vehicle against the distance from the brake command."""
+        """Speed of the front vehicle against the distance from the brake command. Several
+        runs in one figure: ``brakewave.plotting.plot_braking_curve([r1, r2], labels=...)``."""
         from brakewave.plotting import plot_braking_curve
 
         return plot_braking_curve(self, ax=ax)
 
     def plot_peak_forces(self, ax=None):
-        """Peak compression and tension along the train."""
+        """Peak compression and tension along the train. To compare runs in one figure,
+        ``brakewave.plotting.plot_peak_forces([r1, r2], labels=["a", "b"])`` (one colour and
+        label per run; calling this method on one axes twice draws both alike)."""
         from brakewave.plotting import plot_peak_forces
 
         return plot_peak_forces(self, ax=ax)

@@ -25,15 +25,20 @@ class Train(Component):
     )
 
     def composition(self) -> str:
-        """The vehicles front to rear, runs of one type counted: ``"loco-6axle-120t-disc +
-        9 × coach-26m-disc"``."""
+        """The vehicles front to rear with their masses, runs of one type and mass counted:
+        ``"loco-6axle-120t-disc 120 t + 9 × coach-26m-disc 30 t"`` (so a changed mass
+        shows)."""
         runs: list[list] = []
         for vehicle in self.vehicles:
-            if runs and runs[-1][0] == vehicle.name:
+            key = (vehicle.name, vehicle.mass_total)
+            if runs and runs[-1][0] == key:
                 runs[-1][1] += 1
             else:
-                runs.append([vehicle.name, 1])
-        return " + ".join(name if count == 1 else f"{count} × {name}" for name, count in runs)
+                runs.append([key, 1])
+        return " + ".join(
+            f"{'' if count == 1 else f'{count} × '}{name} {mass / 1e3:.4g} t"
+            for (name, mass), count in runs
+        )
 
     def __repr__(self) -> str:
         return f"Train({self.composition()})"

@@ -172,9 +172,14 @@ def test_a_result_and_a_scenario_print_as_one_line(result):
     scenario = bw.load_scenario("loco120-9x50t")
     for shown in (repr(scenario), str(scenario)):
         assert "\n" not in shown and len(shown) < 300
-        assert "'loco-6axle-120t-disc + 9 × coach-26m-disc'" in shown
+        assert "'loco-6axle-120t-disc 120 t + 9 × coach-26m-disc 50 t'" in shown
         assert "69.44 m/s (250 km/h)" in shown
-    assert str(scenario.train) == "Train(loco-6axle-120t-disc + 9 × coach-26m-disc)"
+    assert str(scenario.train) == "Train(loco-6axle-120t-disc 120 t + 9 × coach-26m-disc 50 t)"
+    changed = scenario.updated({"train.vehicles[3].mass": "45 t"}).train  # a change shows
+    assert str(changed) == (
+        "Train(loco-6axle-120t-disc 120 t + coach-26m-disc 50 t + coach-26m-disc 45 t "
+        "+ 7 × coach-26m-disc 50 t)"
+    )
 
 
 def test_a_run_that_did_not_stop_prints_so(make_scenario):
