@@ -583,6 +583,13 @@ def _labels(scenarios: Sequence[Any]) -> list[str]:
     return labels
 
 
+def _comparison_name(labels: Sequence[str]) -> str:
+    """Default directory of a comparison: ``compare-A-vs-B`` (``compare-A-vs-B-and-3-more``
+    beyond three scenarios, and cut to a length any file system takes)."""
+    shown = list(labels[:3]) + ([f"and-{len(labels) - 3}-more"] if len(labels) > 3 else [])
+    return _safe_name("compare-" + "-vs-".join(shown))[:120]
+
+
 def _coupling_number(coupling: int | None) -> str:
     """A coupling's number, or "n/a" for a single vehicle (no couplings)."""
     return "n/a" if coupling is None else str(coupling)
@@ -624,9 +631,15 @@ def compare(
         list[str], typer.Argument(help="Two or more packaged case names or scenario files.")
     ],
     output: Annotated[
-        Path,
-        typer.Option("-o", "--output", help="Output directory.", parser=output_path),
-    ] = OUTPUT_ROOT / "comparison",
+        Path | None,
+        typer.Option(
+            "-o",
+            "--output",
+            help="Output directory.",
+            parser=output_path,
+            show_default="brakewave-output/compare-A-vs-B",
+        ),
+    ] = None,
     engine: EngineOption = None,
     tolerance: ToleranceOption = None,
     report: ReportOption = False,
@@ -638,9 +651,11 @@ def compare(
     if len(scenarios) < 2:
         raise UserError("compare needs at least two scenarios")
     loaded = [_load(name) for name in scenarios]
+    labels = _labels(loaded)
+    if output is None:  # named after the scenarios: another comparison does not overwrite it
+        output = OUTPUT_ROOT / _comparison_name(labels)
     _check_output(output, "compare")
     results = [_simulate(s, engine, tolerance) for s in loaded]
-    labels = _labels(loaded)
     payloads = render_comparison(results, labels)
     payloads["comparison_peaks.png"] = _figures(
         lambda p: p.render_comparison_figure(results, labels)

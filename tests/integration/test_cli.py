@@ -457,10 +457,19 @@ def test_an_empty_output_path_is_refused(runner, tmp_path, monkeypatch, args) ->
 def test_compare_without_an_output_option_writes_its_default_directory(
     runner, tmp_path, monkeypatch
 ) -> None:
+    """Named after the scenarios: a second comparison overwrote the first's directory."""
     monkeypatch.chdir(tmp_path)
     outcome = runner.invoke(app, ["compare", "coaches-10x30t", "loco120-9x30t"])
     assert outcome.exit_code == 0, outcome.output
-    assert (tmp_path / "brakewave-output" / "comparison" / "comparison.csv").is_file()
+    first = tmp_path / "brakewave-output" / "compare-coaches-10x30t-vs-loco120-9x30t"
+    assert (first / "comparison.csv").is_file()
+    outcome = runner.invoke(
+        app, ["compare", "coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-9x50t"]
+    )
+    assert outcome.exit_code == 0, outcome.output
+    name = "compare-coaches-10x30t-vs-coaches-10x50t-vs-loco120-9x30t-vs-and-1-more"
+    assert (tmp_path / "brakewave-output" / name / "comparison.csv").is_file()
+    assert (first / "comparison.csv").is_file()
 
 
 def test_a_brake_that_needs_more_adhesion_than_a_wet_rail_is_pointed_out(runner) -> None:
@@ -529,7 +538,8 @@ def test_small_mistakes_get_pointed_messages(runner, tmp_path) -> None:
     outcome = runner.invoke(app, ["study", "st.toml"])
     assert outcome.exit_code == 2 and "valid: a quantity in m/s" in outcome.output
     (tmp_path / "b.toml").write_text(
-        'name = "b"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\nmass = true\n'
+        'name = "b"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        "mass = true\n"
     )
     outcome = runner.invoke(app, ["run", "b.toml"])
     assert outcome.exit_code == 2 and "(got true)" in outcome.output

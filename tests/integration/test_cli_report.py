@@ -175,3 +175,14 @@ def test_a_report_into_a_new_directory_is_written_and_below_a_file_refused(
     )
     assert result.exit_code == 2
     assert "a-file: output path exists and is not a directory" in " ".join(result.output.split())
+
+
+def test_a_comparison_directory_says_where_its_report_comes_from(tmp_path) -> None:
+    """It said "not a brakewave run directory (missing summary.json, ...)"."""
+    out = tmp_path / "cmp"
+    done = CliRunner().invoke(app, ["compare", "coaches-10x30t", "coaches-10x50t", "-o", str(out)])
+    assert done.exit_code == 0, done.output
+    result = CliRunner().invoke(app, ["report", str(out)])
+    assert result.exit_code == 2
+    text = " ".join(result.output.split())
+    assert "holds a comparison (comparison.csv)" in text and "--report" in text

@@ -43,6 +43,13 @@ def report(
         raise UserError(f"{directory}: not found")
     if not directory.is_dir():
         raise UserError(f"{directory}: not a directory")
+    if (directory / "comparison.csv").is_file() and not (directory / "summary.json").is_file():
+        raise UserError(
+            f"{directory}: holds a comparison (comparison.csv), whose files keep the peaks but "
+            "not the runs' time series: its report comes from `brakewave compare A B ... "
+            "--report` (which runs the scenarios again); `brakewave report` rebuilds the "
+            "reports of a run or a study"
+        )
     target = output if output is not None else directory / REPORT_FILE
     if target.is_dir():
         raise UserError(f"{target}: is a directory")
