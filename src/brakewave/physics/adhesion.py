@@ -94,11 +94,17 @@ def fluctuation_table(
 
 
 @kernel
-def section_factor(position, row, i, count_column, first_column, width):
+def section_factor(position, row, i, first_column, width):
     """Product of the factors of the track sections containing ``position`` [m]; the sections
-    are stored as ``width`` starts, ``width`` ends and ``width`` factors from ``first_column``."""
+    are stored as ``width`` starts, ``width`` ends and ``width`` factors from ``first_column``,
+    the unused slots as zeros (a section from 0 to 0 contains no position).
+
+    The loop runs over all ``width`` slots, a constant, not over the sections given: LLVM then
+    unrolls it, and the vehicle pass that inlines it has no inner loop of a varying length.
+    With one it was 25-30 % slower on the founding case, which has no WSP and never calls
+    this (measured on an AMD EPYC host, 2026-12-17; benchmarks/README.md)."""
     factor = 1.0
-    for k in range(int(row[i, count_column])):
+    for k in range(width):
         start = row[i, first_column + k]
         end = row[i, first_column + width + k]
         if start <= position < end:

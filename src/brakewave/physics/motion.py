@@ -230,7 +230,7 @@ def rhs_kernel(
                 )
             else:
                 mu = available_adhesion(t, veh[i, V_ADH_DT], adh, i, veh[i, V_ADH_MEAN])
-            mu *= section_factor(place, veh, i, V_ADH_SECTIONS, V_ADH_SECTION, SECTION_WIDTH)
+            mu *= section_factor(place, veh, i, V_ADH_SECTION, SECTION_WIDTH)
             grip = mu * veh[i, V_MASS] * GRAVITY
             if veh[i, V_WSP_CYCLE] > 0.0:  # dump and reapply: states δ_i and s_i
                 demand, deficit_rate, mode_rate = wsp_cycle(
