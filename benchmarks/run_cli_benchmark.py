@@ -43,7 +43,7 @@ from brakewave import plotting
 mark()
 figures = plotting.render_run_figures(result)
 mark()
-print(" ".join(f"{b - a:.3f}" for a, b in zip(marks, marks[1:])))
+print(" ".join(f"{b - a:.3f}" for a, b in zip(marks, marks[1:])), len(figures))
 """
 PHASE_NAMES = (
     "import brakewave and the CLI",
@@ -51,7 +51,7 @@ PHASE_NAMES = (
     "simulate (loading the compiled kernels from the cache)",
     "tables and summary.json (pandas, pyarrow)",
     "import matplotlib",
-    "the figures (eight for the founding case)",
+    "the figures ({count} for the founding case)",
 )
 
 
@@ -85,8 +85,9 @@ def main() -> None:
         f"median {statistics.median(times):.2f} s, fastest {min(times):.2f} s (budget 5 s)"
     )
     print("one run by phase, one after the other, in another fresh process:")
-    for name, seconds in zip(PHASE_NAMES, phases.stdout.split(), strict=True):
-        print(f"  {name:55s} {float(seconds):6.2f} s")
+    *seconds, count = phases.stdout.split()
+    for name, took in zip(PHASE_NAMES, seconds, strict=True):
+        print(f"  {name.format(count=count):55s} {float(took):6.2f} s")
 
 
 if __name__ == "__main__":
