@@ -166,8 +166,14 @@ def friction_coefficient(law, k1, k2, k3, k4, k5, element_force, speed):
 @kernel
 def curve_value(row, i, count_column, first_column, width, x):
     """Value at ``x`` of a table stored in ``row[i]``: ``row[i, count_column]`` points, the
-    abscissae from ``first_column`` and the values ``width`` columns further; linear between
-    points, constant beyond."""
+    abscissae (increasing) from ``first_column`` and the values ``width`` columns further;
+    linear between points, constant beyond.
+
+    The interval is found by counting the points below ``x`` over all ``width`` slots, a
+    constant, rather than in a loop of varying length: LLVM unrolls it, and the vehicle pass
+    that inlines this stays free of inner loops (as :func:`~brakewave.physics.adhesion.
+    section_factor`; a few per cent of the founding case on an AMD EPYC host, where it is
+    never called)."""
     count = int(row[i, count_column])
     if x <= row[i, first_column]:
         return row[i, first_column + width]
@@ -175,8 +181,9 @@ def curve_value(row, i, count_column, first_column, width, x):
     if x >= row[i, last]:
         return row[i, last + width]
     k = first_column + 1
-    while row[i, k] < x:
-        k += 1
+    for m in range(1, width - 1):  # a fixed count, no loop of varying length
+        if m < count - 1 and row[i, first_column + m] < x:
+            k += 1
     w = (x - row[i, k - 1]) / (row[i, k] - row[i, k - 1])
     return row[i, k - 1 + width] + w * (row[i, k + width] - row[i, k - 1 + width])
 
@@ -197,11 +204,13 @@ def table_columns(speeds, values) -> np.ndarray:
 
 
 @kernel(inline="always")
-def rail_window(t, row, i, count_column, starts_column, ends_column):
+def rail_window(t, row, i, starts_column, ends_column):
     """The interval [start, end) of vehicle i's rail brake that contains ``t`` (one per
-    emergency application; ``row[i, count_column]`` of them from ``starts_column`` and
-    ``ends_column``), or (inf, inf) if none does."""
-    for k in range(int(row[i, count_column])):
+    emergency application, from ``starts_column`` and ``ends_column``), or (inf, inf) if none
+    does. All the slots between the two columns are
+    searched, a constant number (the unused ones hold [0, 0), which contains no time), so
+    that LLVM unrolls the loop (as :func:`curve_value`)."""
+    for k in range(ends_column - starts_column):  # every slot (unused ones: [0, 0), empty)
         if row[i, starts_column + k] <= t < row[i, ends_column + k]:
             return row[i, starts_column + k], row[i, ends_column + k]
     return np.inf, np.inf

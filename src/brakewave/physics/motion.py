@@ -254,7 +254,7 @@ def rhs_kernel(
             used_out[i] = demand
         if EQUIPMENT and veh[i, V_MG_FORCE] > 0.0:
             mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
-            start, end = rail_window(t, veh, i, V_MG_WINDOWS, V_MG_STARTS, V_MG_ENDS)
+            start, end = rail_window(t, veh, i, V_MG_STARTS, V_MG_ENDS)
             brake += track_brake_force(
                 t,
                 speed,
