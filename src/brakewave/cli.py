@@ -241,11 +241,14 @@ def _failure_message(scenario: Any, error: Exception) -> str:
 def _note_not_stopped(result: Any) -> None:
     """Say why the stopping distance and time are n/a
     (:func:`brakewave.results.not_stopped_note`)."""
-    from brakewave.results import not_stopped_note
+    from brakewave.results import not_stopped_note, restarted_note
 
     text = not_stopped_note(result)
     if text is not None:
         stderr.print(f"note: {text}", markup=False, highlight=False)
+    text = restarted_note(result)
+    if text is not None:
+        stderr.print(f"note: {result.scenario.name}: {text}", markup=False, highlight=False)
 
 
 def _note_run(result: Any) -> None:

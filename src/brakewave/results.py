@@ -222,8 +222,8 @@ class Result:
         ...) and, for a train that had not stopped, why (:func:`not_stopped_note`); empty
         when nothing needs saying. ``brakewave run`` prints them."""
         notes = run_notes(self.summary(), self.scenario)
-        moving = not_stopped_note(self)
-        return notes if moving is None else [*notes, moving]
+        extra = [not_stopped_note(self), restarted_note(self)]
+        return [*notes, *(text for text in extra if text is not None)]
 
     def peaks_dataframe(self) -> pd.DataFrame:
         """Peak compression and tension of every coupling with their times: columns
@@ -459,6 +459,39 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             "tolerance; docs/model.md, the energy audit)"
         )
     return notes
+
+
+def restarted_note(result: Result) -> str | None:
+    """For a stopped train that had come to rest once before a later command freed it (a
+    release at standstill, the couplings relaxing), where its first standstill was and that
+    the stopping distance and time are those of the final one; None otherwise."""
+    command = result.scenario.brake_command
+    metrics = result.metrics
+    if not metrics.stopped or command.kind != "schedule":
+        return None
+    resting = np.all(np.asarray(result.speed) == 0.0, axis=1)
+    if not resting.any():
+        return None
+    k = int(np.argmax(resting))
+    first, start = float(result.time[k]), float(command.start_time)
+    final = start + float(metrics.stopping_time)
+    later = [step for step in command.schedule if first < step.time < final]
+    if not later or final <= first:
+        return None
+    moved = float(result.position[-1, 0] - result.position[k, 0])
+    way = "back" if moved < 0.0 else "on"
+    return (
+        f"the train first came to rest {first - start:.2f} s after the command, "
+        f"{float(result.position[k, 0] - _front_at(result, start)):,.1f} m on; the "
+        f"{later[0].action} at {later[0].time:g} s set it moving again ({abs(moved):.2f} m {way} "
+        f"at the front), and it came to rest for good {final - start:.2f} s after the command: "
+        "the stopping distance and time given are those of this final standstill"
+    )
+
+
+def _front_at(result: Result, when: float) -> float:
+    """The front vehicle's position [m] at run time ``when`` (interpolated in the samples)."""
+    return float(np.interp(when, result.time, result.position[:, 0]))
 
 
 LIGHTEST_VEHICLE = 1000.0

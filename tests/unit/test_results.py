@@ -338,3 +338,29 @@ def test_a_train_that_never_braked_is_not_told_to_raise_max_time():
     note = r.notes()[-1]
     assert "no brake applied at all" in note and "raise max_time" not in note
     assert any("it applies no brake" in n for n in r.notes())
+
+
+def test_a_stop_freed_by_a_later_release_says_where_the_train_first_stood():
+    """Released at standstill, the couplings relaxing let the front creep 0.13 m back, and
+    the run reported the final stop (57.6 s) where an engineer reads one at 23.7 s, without
+    a word."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.results import restarted_note
+
+    text = (
+        'name = "rel"\ninitial_speed = "80 km/h"\n[[train]]\nvehicle = "loco-6axle-120t-disc"\n'
+        '[[train]]\nvehicle = "coach-26m-disc"\ncount = 9\n[brake_command]\nkind = "schedule"\n'
+        '[[brake_command.schedule]]\ntime = "0 s"\naction = "emergency"\n'
+        '[[brake_command.schedule]]\ntime = "40 s"\naction = "release"\n'
+        '[[brake_command.schedule]]\ntime = "90 s"\naction = "emergency"\n'
+    )
+    r = bw.simulate(parse_scenario(text, file="rel.toml"))
+    resting = np.all(r.speed == 0.0, axis=1)
+    first = float(r.time[np.argmax(resting)])
+    assert first < 40.0 < r.metrics.stopping_time
+    note = restarted_note(r)
+    assert note.startswith(f"the train first came to rest {first:.2f} s after the command")
+    assert "the release at 40 s set it moving again" in note
+    assert f"for good {r.metrics.stopping_time:.2f} s after the command" in note
+    assert note in r.notes()
+    assert restarted_note(bw.simulate("coaches-10x30t-service")) is None  # released while moving
