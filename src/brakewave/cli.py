@@ -202,6 +202,10 @@ def _say_if_compiling(engine: str) -> None:
         from brakewave.engines.fast import integrate
 
         kernels.append(integrate)
+    else:  # the reference engine calls the right-hand side and the forces from Python
+        from brakewave.physics.motion import evaluate_forces, train_rhs
+
+        kernels += [train_rhs, evaluate_forces]
     if not _said_compiling and any(is_cached(k) is False for k in kernels):
         stderr.print(_COMPILING, markup=False)
         _said_compiling = True
@@ -587,10 +591,22 @@ def _labels(scenarios: Sequence[Any]) -> list[str]:
 
 
 def _comparison_name(labels: Sequence[str]) -> str:
-    """Default directory of a comparison: ``compare-A-vs-B`` (``compare-A-vs-B-and-3-more``
-    beyond three scenarios, and cut to a length any file system takes)."""
-    shown = list(labels[:3]) + ([f"and-{len(labels) - 3}-more"] if len(labels) > 3 else [])
-    return _safe_name("compare-" + "-vs-".join(shown))[:120]
+    """Default directory of a comparison: ``compare-A-vs-B-vs-C``; where that is longer than
+    :data:`_LONGEST_NAME`, the first three names, how many more, and a hash of all of them
+    (``compare-A-vs-B-vs-C-and-2-more-1a2b3c4d``), so that two comparisons differing in a
+    later scenario do not share a directory."""
+    import hashlib
+
+    name = _safe_name("compare-" + "-vs-".join(labels))
+    if len(name) <= _LONGEST_NAME:
+        return name
+    digest = hashlib.sha256("\0".join(labels).encode()).hexdigest()[:8]
+    shown = "-vs-".join(label[:30] for label in labels[:3])
+    return _safe_name(f"compare-{shown}-and-{len(labels) - 3}-more-{digest}")
+
+
+_LONGEST_NAME = 120
+"""Longest default directory name of a comparison (file systems take 255 bytes)."""
 
 
 def _coupling_number(coupling: int | None) -> str:

@@ -515,7 +515,7 @@ def implausible_values(scenario: Scenario) -> list[str]:
     vehicles = scenario.train.vehicles
     light = [k for k, v in enumerate(vehicles, start=1) if v.mass_total < LIGHTEST_VEHICLE]
     if light:
-        mass, many = vehicles[light[0] - 1].mass_total, len(light) > 1
+        mass, many = min(vehicles[k - 1].mass_total for k in light), len(light) > 1
         notes.append(
             f"vehicle{'s' if many else ''} {ranges(light)} weigh{'' if many else 's'} "
             f"{'as little as ' if many else ''}{mass:g} kg, where rail vehicles weigh tonnes: a "
@@ -524,11 +524,12 @@ def implausible_values(scenario: Scenario) -> list[str]:
     braked = [(k, v) for k, v in enumerate(vehicles, start=1) if v.brake is not None]
     weak = [k for k, v in braked if v.distributor.max_pressure < WEAKEST_CYLINDER]
     if weak:
-        pressure = vehicles[weak[0] - 1].distributor.max_pressure
+        pressure = min(vehicles[k - 1].distributor.max_pressure for k in weak)
+        many = len(weak) > 1
         notes.append(
-            f"the maximum cylinder pressure of vehicle{'s' if len(weak) > 1 else ''} "
-            f"{ranges(weak)} is {pressure:g} Pa ({pressure / 1e5:.3g} bar; 3.8 bar is usual): a "
-            f'pressure written without a unit is read in Pa (write "{pressure:g} bar")'
+            f"the maximum cylinder pressure of vehicle{'s' if many else ''} {ranges(weak)} is "
+            f"{'as low as ' if many else ''}{pressure:g} Pa ({pressure / 1e5:.3g} bar; 3.8 bar is "
+            f'usual): a pressure written without a unit is read in Pa (write "{pressure:g} bar")'
         )
     if scenario.initial_speed > FASTEST_TRAIN:
         speed = scenario.initial_speed
@@ -564,6 +565,14 @@ def not_stopped_note(result: Result) -> str | None:
     limit = f"solver.max_time = {scenario.solver.max_time:g} s"
     first_stops = result.metrics.vehicle_stopping_time
     if not all(math.isfinite(t) for t in first_stops):
+        command = scenario.brake_command.start_time
+        if command >= float(result.time[-1]):
+            return (
+                f"{scenario.name} had not stopped at {limit}: the brake command comes at "
+                f"{command:g} s, after the run's end, so there is no stopping distance or time "
+                "(raise max_time beyond the command: in the [solver] table of the scenario file, "
+                "or scenario.updated(solver={'max_time': ...}) in Python)"
+            )
         if not np.any(np.asarray(result.brake_force) > 0.0):
             return (
                 f"{scenario.name} had not stopped at {limit}: no brake applied at all, so there "

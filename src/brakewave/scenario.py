@@ -261,7 +261,7 @@ class Scenario(Component):
         from brakewave.io.scenario_file import train_from_entries
 
         origin = Origin(file=f"scenario {self.name!r}, updated()")
-        if values:
+        if values is not None:
             return _set_paths(self, values, origin).updated(**changes)
         if isinstance(changes.get("train"), list):  # [[train]] entries, as a file writes them
             changes = changes | {"train": train_from_entries(changes["train"], file=origin.file)}

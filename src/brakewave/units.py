@@ -14,6 +14,7 @@ The core never converts.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
@@ -86,23 +87,21 @@ def to_si(value: object, unit: str) -> float:
         ) from None
 
 
-_AMBIGUOUS = {
-    "ton": (
-        "short_ton",
-        "'ton' is the US short ton (907.2 kg) to pint, not the metric tonne: write 't' or "
-        "'tonne' for 1000 kg (or 'short_ton' if that is meant)",
-    ),
-}
-"""pint's units whose everyday word a railway engineer means otherwise: the unit, the word
-that asks for it explicitly, and why it is refused without that word."""
+_AMBIGUOUS_TON = re.compile(r"(?:kilo|mega|giga)?tons?(?:_force)?")
+"""Words pint reads as the US short ton (907.2 kg), or its force or multiples, where a
+railway engineer means the metric tonne: ``ton``, ``tons``, ``ton_force``, ``kiloton``.
+``short_ton``, ``long_ton``, ``metric_ton``, ``tonne`` and ``t`` say which they mean."""
 
 
 def _check_unambiguous(value: str, text: str, quantity: Any) -> None:
-    """Refuse a unit word pint reads otherwise than meant (:data:`_AMBIGUOUS`)."""
-    names = {name for name, _ in quantity.unit_items()}
-    for name, (explicit, why) in _AMBIGUOUS.items():
-        if name in names and explicit not in text:
-            raise UnitParseError(f"{value!r} is ambiguous: {why}")
+    """Refuse a unit word pint reads otherwise than meant (:data:`_AMBIGUOUS_TON`)."""
+    for word in re.findall(r"[A-Za-z_]+", text):
+        if _AMBIGUOUS_TON.fullmatch(word):
+            raise UnitParseError(
+                f"{value!r} is ambiguous: {word!r} is the US short ton (907.2 kg) to pint, "
+                "not the metric tonne: write 't' or 'tonne' for 1000 kg, 'tf' for its force "
+                "(or 'short_ton' if that is meant)"
+            )
 
 
 def si_unit_label(unit: str) -> str:

@@ -467,8 +467,15 @@ def test_compare_without_an_output_option_writes_its_default_directory(
         app, ["compare", "coaches-10x30t", "coaches-10x50t", "loco120-9x30t", "loco120-9x50t"]
     )
     assert outcome.exit_code == 0, outcome.output
-    name = "compare-coaches-10x30t-vs-coaches-10x50t-vs-loco120-9x30t-vs-and-1-more"
+    name = "compare-coaches-10x30t-vs-coaches-10x50t-vs-loco120-9x30t-vs-loco120-9x50t"
     assert (tmp_path / "brakewave-output" / name / "comparison.csv").is_file()
+    from brakewave.cli import _comparison_name
+
+    many = [f"a-scenario-with-a-long-name-{k}" for k in range(6)]
+    other = [*many[:5], "a-scenario-with-a-long-name-x"]
+    assert _comparison_name(many).startswith("compare-a-scenario-with-a-long-name-0-vs-")
+    assert "-and-3-more-" in _comparison_name(many)
+    assert _comparison_name(many) != _comparison_name(other) and len(_comparison_name(many)) < 150
     assert (first / "comparison.csv").is_file()
 
 

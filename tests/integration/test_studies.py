@@ -202,3 +202,21 @@ def test_sigterm_stops_the_workers(tmp_path) -> None:
     assert 1 <= len(done) < 200 and (out / "study.json").exists()
     assert all(len(pd.read_parquet(chunk)) == 5 for chunk in done)  # whole chunks only
     assert len(runner.missing_chunks(study, out)) == 200 - len(done)  # a resume computes the rest
+
+
+def test_chunks_of_a_brakewave_with_other_metrics_are_not_resumed(tmp_path) -> None:
+    """Resumed after an upgrade that added metrics, a study mixed chunks with and without
+    them, and their statistics covered only some variants."""
+    import json
+
+    from brakewave.studies import ResumeError
+    from brakewave.studies.runner import prepare_directory
+
+    _, study = _study(tmp_path, samples=2, chunk=2)
+    prepare_directory(study, tmp_path / "out")
+    manifest = tmp_path / "out" / "study.json"
+    older = json.loads(manifest.read_text())
+    del older["metrics"]  # as an older brakewave wrote it
+    manifest.write_text(json.dumps(older))
+    with pytest.raises(ResumeError, match="chunks computed by a brakewave with other metrics"):
+        prepare_directory(study, tmp_path / "out")

@@ -364,3 +364,22 @@ def test_a_stop_freed_by_a_later_release_says_where_the_train_first_stood():
     assert f"for good {r.metrics.stopping_time:.2f} s after the command" in note
     assert note in r.notes()
     assert restarted_note(bw.simulate("coaches-10x30t-service")) is None  # released while moving
+
+
+def test_notes_quote_the_extreme_value_and_a_command_after_the_end():
+    """With vehicles of 900, 60 and 30 kg the note said "as little as 900 kg"; a command after
+    max_time was blamed on the minimum reduction."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.results import implausible_values
+
+    text = (
+        'name = "x"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        'mass = 900\n[[train]]\nvehicle = "coach-26m-disc"\nmass = 30\n'
+    )
+    assert "as little as 30 kg" in implausible_values(parse_scenario(text, file="x.toml"))[0]
+    late = bw.load_scenario("coaches-10x30t").updated(
+        brake_command={"time": "130 s"}, solver={"max_time": "120 s"}
+    )
+    note = bw.simulate(late).notes()[-1]
+    assert "the brake command comes at 130 s, after the run's end" in note
+    assert "raise max_time beyond the command" in note

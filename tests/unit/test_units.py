@@ -77,13 +77,27 @@ def test_registry_without_a_usable_cache_parses_the_definitions(tmp_path, monkey
     assert registry.Quantity("3.8 bar").to("Pa").magnitude == pytest.approx(3.8e5)
 
 
-@pytest.mark.parametrize("text", ["60 ton", "60 tons", "5 ton/m"])
-def test_ton_is_refused_as_ambiguous(text):
-    """pint reads "ton" as the US short ton: "60 ton" was 54.4 t, silently."""
-    with pytest.raises(UnitParseError, match=r"ambiguous: 'ton' is the US short ton.*write 't'"):
-        to_si(text, "kg" if "/" not in text else "kg/m")
+@pytest.mark.parametrize(
+    ("text", "unit"),
+    [
+        ("60 ton", "kg"),
+        ("60 tons", "kg"),
+        ("5 ton/m", "kg/m"),
+        ("30 ton_force", "N"),
+        ("30 kiloton", "kg"),
+        ("30 short_ton + 1 ton", "kg"),
+    ],
+)
+def test_ton_is_refused_as_ambiguous(text, unit):
+    """pint reads "ton" as the US short ton: "60 ton" was 54.4 t and "30 ton_force" 9 % short
+    of 30 tonne-force, silently."""
+    with pytest.raises(
+        UnitParseError, match=r"ambiguous: '\w*ton\w*' is the US short ton.*write 't'"
+    ):
+        to_si(text, unit)
 
 
 def test_tonnes_and_an_explicit_short_ton_are_read():
     assert to_si("60 t", "kg") == to_si("60 tonne", "kg") == to_si("60 metric_ton", "kg") == 6e4
     assert to_si("1 short_ton", "kg") == pytest.approx(907.18474)
+    assert to_si("3 tf", "N") == pytest.approx(3 * 9806.65)

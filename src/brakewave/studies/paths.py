@@ -38,7 +38,7 @@ from brakewave.io._validation import did_you_mean
 from brakewave.scenario import Scenario
 from brakewave.units import QuantityType
 
-__all__ = ["FieldPath", "Location", "locations", "parse_path", "set_values"]
+__all__ = ["FieldPath", "Location", "locations", "parse_path", "set_values", "show_location"]
 
 _SEGMENT = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)(?:\[(\*|[0-9]+(?:-[0-9]+)?)\])?$")
 
@@ -176,17 +176,28 @@ def locations(data: Mapping[str, Any], path: FieldPath, file: str, field: str) -
             node = _get(data, location)
             if node is None:
                 raise ScenarioError(
-                    f"the path passes through an absent table at {_show(location)}",
+                    f"the path passes through an absent table at {show_location(location)}",
                     file=file,
                     field=field,
                     value=path.text,
                 )
+            where = show_location(location)
+            item = part == "*" or isinstance(part, int | range)
+            if item != isinstance(node, list):  # an index into a table, a key into a list
+                raise ScenarioError(
+                    f"{where} is {'not ' if item else ''}a list: "
+                    + ("only a list takes [k], [j-k] or [*]" if item else "pick its items with "
+                       "[k], [j-k] or [*]"),
+                    file=file,
+                    field=field,
+                    value=path.text,
+                )  # fmt: skip
             if part == "*":
                 expanded += [(*location, k) for k in range(len(node))]
             elif isinstance(part, range):
                 if part.stop > len(node):
                     raise ScenarioError(
-                        f"range [{part.start + 1}-{part.stop}] beyond the end at {_show(location)}",
+                        f"range [{part.start + 1}-{part.stop}] beyond the end at {where}",
                         file=file,
                         field=field,
                         value=path.text,
@@ -195,7 +206,7 @@ def locations(data: Mapping[str, Any], path: FieldPath, file: str, field: str) -
                 expanded += [(*location, k) for k in part]
             elif isinstance(part, int) and not 0 <= part < len(node):
                 raise ScenarioError(
-                    f"index out of range at {_show(location)}",
+                    f"index out of range at {where}",
                     file=file,
                     field=field,
                     value=path.text,
@@ -213,7 +224,8 @@ def _get(data: Any, location: Location) -> Any:
     return data
 
 
-def _show(location: Location) -> str:
+def show_location(location: Location) -> str:
+    """A concrete location as a path, items counted from 1 (``train.vehicles[5].mass``)."""
     text = ""
     for part in location:
         text += f"[{part + 1}]" if isinstance(part, int) else (f".{part}" if text else part)

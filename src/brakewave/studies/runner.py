@@ -32,7 +32,7 @@ import pandas as pd
 
 from brakewave.errors import BrakewaveError, ScenarioError
 from brakewave.io.results_files import atomic_write, atomic_write_bytes
-from brakewave.studies.evaluate import evaluate
+from brakewave.studies.evaluate import METRICS, evaluate
 from brakewave.studies.spec import Study
 from brakewave.studies.variants import check_draws, count, variant
 
@@ -149,6 +149,7 @@ def _manifest(study: Study) -> dict:
         "chunk_size": study.chunk_size,
         "output_step": study.output_step,
         "brakewave_version": _package_version(),
+        "metrics": list(METRICS),
     }
 
 
@@ -162,6 +163,12 @@ def prepare_directory(study: Study, directory: Path) -> None:
             raise ResumeError(
                 f"{directory} holds the results of another study ({found.get('study_file')}); "
                 "choose another output directory"
+            )
+        if found.get("metrics") != list(METRICS):  # chunks of an older brakewave
+            raise ResumeError(
+                f"{directory} holds chunks computed by a brakewave with other metrics "
+                f"({found.get('brakewave_version', 'unknown')}); resuming would mix tables "
+                "with and without them: choose another output directory, or remove this one"
             )
         return
     payload = json.dumps(_manifest(study), indent=2).encode()

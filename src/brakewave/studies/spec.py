@@ -23,9 +23,9 @@ from brakewave.io.library import case_file, parse_toml
 from brakewave.io.scenario_file import scenario_from_document
 from brakewave.scenario import Scenario
 from brakewave.studies.evaluate import METRICS
-from brakewave.studies.paths import FieldPath, locations, parse_path, set_values
+from brakewave.studies.paths import FieldPath, locations, parse_path, set_values, show_location
 from brakewave.studies.variants import DISTRIBUTIONS, count
-from brakewave.units import UnitParseError, si_unit_label, to_si
+from brakewave.units import UnitParseError, to_si
 
 __all__ = [
     "DEFAULT_CHUNK_SIZE",
@@ -188,7 +188,7 @@ def parse_study(text: str, *, file: str, directory: Path, default_name: str = "s
     references = list(compositions)
     random = _random_parameters(document, references, file)
     grid = _grid(document, references, file)
-    _varied_once(grid, random, file)
+    _varied_once(grid, random, compositions, file)
     study = Study(
         name=_string(document, "name", file, default_name),
         description=_string(document, "description", file, ""),
@@ -246,7 +246,8 @@ def _convert(value: object, unit: str, file: str, field: str) -> float:
     try:
         result = to_si(value, unit)
     except UnitParseError as exc:
-        raise _error(str(exc), file, field, value, f"a quantity in {si_unit_label(unit)}") from None
+        valid = f"a quantity in {unit}" if unit else "a number, or a percentage ('60 %')"
+        raise _error(str(exc), file, field, value, valid) from None
     if not math.isfinite(result):
         raise _error("expected a finite value", file, field, value)
     return result
@@ -407,22 +408,32 @@ def _grid(document, references: list[Composition], file: str) -> tuple[GridAxis,
     return tuple(axes)
 
 
-def _varied_once(grid: Sequence[GridAxis], random: Sequence[RandomParameter], file: str) -> None:
+def _varied_once(
+    grid: Sequence[GridAxis],
+    random: Sequence[RandomParameter],
+    compositions: Sequence[Composition],
+    file: str,
+) -> None:
     """A field in two tables would take the later table's values only (a grid's axis would
-    vanish, or every grid point repeat the draws): an error naming both."""
-    seen: dict[str, str] = {}
-    tables = [(f"grid[{k}]", a.path.text) for k, a in enumerate(grid, start=1)]
-    tables += [(f"random[{k}]", r.path.text) for k, r in enumerate(random, start=1)]
-    for table, text in tables:
-        if text in seen:
-            raise _error(
-                f"the field is varied already by {seen[text]}; the later table would override it",
-                file,
-                f"{table}.field",
-                text,
-                "each field in one [[grid]] or [[random]] table",
-            )
-        seen[text] = table
+    vanish, or every grid point repeat the draws), while the results table recorded the
+    earlier's: an error naming both. The fields are compared where the paths lead, in every
+    composition, so that ``[*]``, ``[1-6]`` and ``[5]`` that meet are found too."""
+    tables = [(f"grid[{k}]", a.path) for k, a in enumerate(grid, start=1)]
+    tables += [(f"random[{k}]", r.path) for k, r in enumerate(random, start=1)]
+    for composition in compositions:
+        seen: dict[tuple, str] = {}
+        for table, path in tables:
+            for where in locations(composition.scenario, path, file, f"{table}.field"):
+                if where in seen and seen[where] != table:
+                    raise _error(
+                        f"the field {show_location(where)} is varied already by {seen[where]}; "
+                        "the later table would override it",
+                        file,
+                        f"{table}.field",
+                        path.text,
+                        "each field in one [[grid]] or [[random]] table",
+                    )
+                seen[where] = table
 
 
 def _random_parameters(document, references: list[Composition], file: str):

@@ -168,3 +168,36 @@ def test_a_range_of_vehicles_leaves_the_locomotive_alone() -> None:
         ].train.vehicles
     ]
     assert masses[0] == 120e3 and len(set(masses[1:])) == 1
+
+
+def test_paths_that_meet_are_varied_once() -> None:
+    """A grid on vehicles 1–6 and a draw on 5–10 both set vehicles 5 and 6: the draw won and
+    the table recorded the grid's value. Caught where the paths lead, not by their text."""
+    text = (
+        'base = "coaches-10x30t"\nseed = 1\nsamples = 2\n[[grid]]\n'
+        'field = "train.vehicles[1-6].mass"\nvalues = ["10 t", "50 t"]\n[[random]]\n'
+        'field = "train.vehicles[5-10].mass"\ndistribution = "uniform"\nlow = "30 t"\n'
+        'high = "40 t"\nper_item = false\n'
+    )
+    with pytest.raises(
+        ScenarioError, match=r"the field train\.vehicles\[5\]\.mass is varied already by grid\[1\]"
+    ):
+        parse_study(text, file="s.toml", directory=Path("."))
+    apart = text.replace("[5-10]", "[7-10]")
+    assert count(parse_study(apart, file="s.toml", directory=Path("."))) == 4
+
+
+def test_an_index_into_a_table_is_a_clear_error() -> None:
+    """`track[1].gradient` raised a KeyError from deep inside, in a study and in updated()."""
+    import brakewave as bw
+
+    s = bw.load_scenario("coaches-10x30t")
+    with pytest.raises(ScenarioError, match=r"track is not a list: only a list takes \[k\]"):
+        s.updated({"track[1].gradient": 0.001})
+    with pytest.raises(ScenarioError, match=r"train\.vehicles is a list: pick its items"):
+        s.updated({"train.vehicles.mass": "30 t"})
+    with pytest.raises(ScenarioError, match="expected a mapping of field paths"):
+        s.updated([])
+    text = 'base = "coaches-10x30t"\n[[grid]]\nfield = "track[1].gradient"\nvalues = [0.001]\n'
+    with pytest.raises(ScenarioError, match="track is not a list"):
+        parse_study(text, file="s.toml", directory=Path("."))
