@@ -264,13 +264,6 @@ def _note_run(result: Any) -> None:
         stderr.print(f"note: {result.scenario.name}: {text}", markup=False, highlight=False)
 
 
-def _ranges(numbers: list[int]) -> str:
-    """``[1, 2, 3, 7]`` as ``"1–3, 7"``."""
-    from brakewave.results import ranges
-
-    return ranges(numbers)
-
-
 def _safe_name(name: str) -> str:
     """``name`` usable as one directory name (anything but letters, digits, ``._-`` → ``_``)."""
     return re.sub(r"[^A-Za-z0-9._-]", "_", name).strip(".") or "scenario"

@@ -27,8 +27,10 @@ __all__ = [
     "WET_RAIL_ADHESION",
     "Result",
     "SolverStats",
+    "implausible_values",
     "not_stopped_note",
     "ranges",
+    "restarted_note",
     "run_notes",
 ]
 
@@ -219,8 +221,9 @@ class Result:
     def notes(self) -> list[str]:
         """What to know before trusting the numbers, in words: :func:`run_notes` (buffers
         gone solid, brakes that need more adhesion than a wet rail gives, a loose tolerance,
-        ...) and, for a train that had not stopped, why (:func:`not_stopped_note`); empty
-        when nothing needs saying. ``brakewave run`` prints them."""
+        ...), for a train that had not stopped, why (:func:`not_stopped_note`), and for one
+        set moving again by a later command, where it first stood (:func:`restarted_note`);
+        empty when nothing needs saying. ``brakewave run`` prints them."""
         notes = run_notes(self.summary(), self.scenario)
         extra = [not_stopped_note(self), restarted_note(self)]
         return [*notes, *(text for text in extra if text is not None)]
@@ -545,13 +548,19 @@ def implausible_values(scenario: Scenario) -> list[str]:
             if step.reduction < 0.01e5:
                 hint = " (a pressure written without a unit is read in Pa: "
                 hint += f'write "{step.reduction:g} bar")'
-
             notes.append(
                 f"step {k} (service at {step.time:g} s) reduces the brake pipe by "
                 f"{step.reduction / 1e5:.3g} bar, less than the distributors' minimum_reduction of "
                 f"{least / 1e5:.3g} bar: it applies no brake{hint}"
             )
     return notes
+
+
+_WHERE_MAX_TIME = (
+    "in the [solver] table of the scenario file, or scenario.updated(solver={'max_time': ...}) "
+    "in Python"
+)
+"""Where a user raises ``solver.max_time``, in :func:`not_stopped_note`'s words."""
 
 
 def not_stopped_note(result: Result) -> str | None:
@@ -570,8 +579,7 @@ def not_stopped_note(result: Result) -> str | None:
             return (
                 f"{scenario.name} had not stopped at {limit}: the brake command comes at "
                 f"{command:g} s, after the run's end, so there is no stopping distance or time "
-                "(raise max_time beyond the command: in the [solver] table of the scenario file, "
-                "or scenario.updated(solver={'max_time': ...}) in Python)"
+                f"(raise max_time beyond the command: {_WHERE_MAX_TIME})"
             )
         if not np.any(np.asarray(result.brake_force) > 0.0):
             return (
@@ -582,8 +590,7 @@ def not_stopped_note(result: Result) -> str | None:
             )
         return (
             f"{scenario.name} had not stopped at {limit}: no stopping distance "
-            "or time (raise max_time: in the [solver] table of the scenario file, or "
-            "scenario.updated(solver={'max_time': ...}) in Python)"
+            f"or time (raise max_time: {_WHERE_MAX_TIME})"
         )
     from brakewave.assembly import assemble
     from brakewave.physics.resistance import resistance_coefficients

@@ -316,7 +316,9 @@ def test_couplings_gone_solid_are_named(monkeypatch) -> None:
     buffer.truncate(0)
     cli._note_run(brakewave.simulate("coaches-10x30t"))
     assert buffer.getvalue().strip("\x00") == ""
-    assert cli._ranges([1, 2, 3, 7, 9, 10]) == "1–3, 7, 9–10"
+    from brakewave.results import ranges  # what names the couplings (the CLI's copy is gone)
+
+    assert ranges([1, 2, 3, 7, 9, 10]) == "1–3, 7, 9–10"
 
 
 def test_a_train_freed_after_its_standstill_is_pointed_out(runner, tmp_path) -> None:

@@ -36,7 +36,16 @@ from brakewave.studies.evaluate import METRICS, evaluate
 from brakewave.studies.spec import Study
 from brakewave.studies.variants import check_draws, count, variant
 
-__all__ = ["ResumeError", "StudyRun", "chunk_ranges", "compute_chunk", "run_study"]
+__all__ = [
+    "ResumeError",
+    "StudyRun",
+    "chunk_ranges",
+    "compute_chunk",
+    "run_study",
+    "study_outputs",
+    "table_payloads",
+    "write_tables",
+]
 
 logger = logging.getLogger(__name__)
 _CHUNK_DIR = "chunks"

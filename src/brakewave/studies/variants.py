@@ -22,7 +22,7 @@ from scipy import special
 from brakewave.errors import ScenarioError
 from brakewave.io._validation import Origin, validate
 from brakewave.scenario import Scenario
-from brakewave.studies.paths import Location, locations, set_values
+from brakewave.studies.paths import Location, locations, set_values, show_location
 
 if TYPE_CHECKING:
     from brakewave.studies.spec import Study
@@ -126,23 +126,16 @@ def _draws(study: Study, sample: int, data: Mapping[str, Any]):
         values = [_plain(v) for v in values]
         if parameter.per_item:
             assignments += list(zip(where, values, strict=True))
-            columns |= {_column(loc): v for loc, v in zip(where, values, strict=True)}
+            columns |= {show_location(loc): v for loc, v in zip(where, values, strict=True)}
         else:
             assignments += [(loc, values[0]) for loc in where]
             columns[parameter.path.text] = values[0]
-        sources |= dict.fromkeys(map(_column, where), k)
+        sources |= dict.fromkeys(map(show_location, where), k)
     return assignments, columns, sources
 
 
 def _plain(value: Any) -> Any:
     return value.item() if isinstance(value, np.generic) else value
-
-
-def _column(location: Location) -> str:
-    text = ""
-    for part in location:
-        text += f"[{part + 1}]" if isinstance(part, int) else (f".{part}" if text else part)
-    return text
 
 
 def variant(study: Study, k: int) -> tuple[dict[str, Any], Scenario]:
