@@ -7,6 +7,7 @@ next to the force laws that read them (:mod:`brakewave.physics.motion`,
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 
@@ -101,6 +102,22 @@ class Problem:
             self.profile_x,
             self.profile_g,
             self.adh,
+        )
+
+    @functools.cached_property
+    def passes_tables(self) -> tuple:
+        """What the right-hand side's SIMD passes for long trains read besides :attr:`model`
+        (:func:`brakewave.physics.motion.rhs_passes`), worked out once per problem:
+        ``(vt, ct, equipped)``, the vehicles' hot columns and the couplings' parameters
+        transposed (:func:`brakewave.physics.motion.vehicle_table`,
+        :func:`brakewave.physics.coupling.coupling_table`), and the vehicles with brake
+        equipment beyond the seed model (:func:`brakewave.physics.motion.equipped_vehicles`).
+        """
+        wsp = self.y0.size > pm.state_size(self.n)
+        return (
+            pm.vehicle_table(self.veh),
+            pc.coupling_table(self.cpl),
+            pm.equipped_vehicles(self.veh, wsp),
         )
 
     @property

@@ -190,7 +190,7 @@ _COMPILING = (
 _said_compiling = False
 
 
-def _say_if_compiling(engine: str) -> None:
+def _say_if_compiling(engine: str, vehicles: int) -> None:
     """Say once on stderr that the kernels are being compiled when numba's disk cache holds
     none for this engine (a first run is otherwise silent for up to a minute)."""
     global _said_compiling
@@ -199,9 +199,10 @@ def _say_if_compiling(engine: str) -> None:
 
     kernels = [evaluate_samples]
     if engine == "fast":
-        from brakewave.engines.fast import integrate
+        from brakewave.engines.fast import integrate, integrate_long
+        from brakewave.physics.motion import PASSES_FROM
 
-        kernels.append(integrate)
+        kernels.append(integrate_long if vehicles >= PASSES_FROM else integrate)
     else:  # the reference engine calls the right-hand side and the forces from Python
         from brakewave.physics.motion import evaluate_forces, train_rhs
 
@@ -216,7 +217,9 @@ def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> 
     import brakewave
     from brakewave.errors import IntegrationError, ScenarioError
 
-    _say_if_compiling(engine.value if engine else scenario.solver.engine)
+    _say_if_compiling(
+        engine.value if engine else scenario.solver.engine, len(scenario.train.vehicles)
+    )
     try:
         with stderr.status(f"Simulating {scenario.name} …"):
             return brakewave.simulate(

@@ -33,8 +33,8 @@ def test_every_kernel_is_keyed_on_the_sources_it_imports():
         for obj in vars(module).values()
         if isinstance(obj, numba.core.registry.CPUDispatcher) and obj.__module__ == module.__name__
     ]
-    decorated = sum(  # every kernel of the package: the functions decorated with @kernel
-        line.lstrip().startswith("@kernel")
+    decorated = sum(  # every kernel of the package: decorated with @kernel or made by kernel()
+        line.lstrip().startswith("@kernel") or " = kernel(" in line
         for module in KERNEL_MODULES
         for line in Path(module.__file__).read_text().splitlines()
     )

@@ -22,9 +22,19 @@ It ends when every vehicle is stuck and the command changes no brake force any m
 (``Problem.hold_until``: a later release may free a held train), or at the time limit.
 Compiled functions are cached on disk (:func:`brakewave.numerics.compile.kernel`), so only
 the first run of a version on a machine pays for compilation.
+
+The driver exists in two compiled copies of one source: :func:`integrate`, whose trial steps
+evaluate the right-hand side in one pass along the train, and :func:`integrate_long`, whose
+trial steps evaluate it in SIMD passes (:func:`brakewave.physics.motion.rhs_passes`), for
+trains of :data:`brakewave.physics.motion.PASSES_FROM` vehicles or more; :func:`run`
+chooses. A train's first run of each kind compiles its copy (about 20 s each).
 """
 
 from __future__ import annotations
+
+import types
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -55,6 +65,7 @@ from brakewave.numerics.dopri import (
 )
 from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import (
+    PASSES_FROM,
     SECTION_WIDTH,
     V_ADH_SECTION,
     V_ADH_SECTIONS,
@@ -63,7 +74,9 @@ from brakewave.physics.motion import (
     evaluate_forces,
     force_buffers,
     holding_margin,
+    passes_work,
     rhs_kernel,
+    rhs_passes,
     train_rhs,
 )
 
@@ -252,8 +265,7 @@ def _end_step_peaks(t, n, y, out, peaks):
         record_deflection(peaks, j, y[1 + j])
 
 
-@kernel(inline="always")
-def _attempt(
+def _attempt_source(
     t,
     h,
     y,
@@ -271,12 +283,16 @@ def _attempt(
     profile_x,
     profile_g,
     adh,
+    vt,
+    ct,
+    equipped,
     cf,
     bf,
     pf,
     gf,
     uf,
     af,
+    work,
     atol,
     rtol,
     t_cap,
@@ -285,12 +301,21 @@ def _attempt(
     ``y1`` (its forces in ``out``) and the error estimate ``err``; returns the error norm.
     The stages take their time at most ``t_cap`` (just before the corner a step ends on, so
     that a force jumping there is seen on the step's side; ∞ otherwise)."""
-    for s in range(1, 7):
-        stage_state(s, y, k, h, y1)
-        rhs_kernel(
-            min(t + C[s] * h, t_cap), y1, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl,
-            profile_x, profile_g, adh, k, s, cf, bf, pf, gf, uf, af
-        )  # fmt: skip
+    if LONG_TRAIN:  # a constant of each compiled copy (_specialised): the other branch is pruned
+        for s in range(1, 7):
+            stage_state(s, y, k, h, y1)
+            rhs_passes(
+                min(t + C[s] * h, t_cap), y1, n, stuck, direction, veh, fill_t, fill_f, fill_n,
+                cpl, profile_x, profile_g, adh, vt, ct, equipped, k, s, cf, bf, pf, gf, uf, af,
+                work
+            )  # fmt: skip
+    else:
+        for s in range(1, 7):
+            stage_state(s, y, k, h, y1)
+            rhs_kernel(
+                min(t + C[s] * h, t_cap), y1, n, stuck, direction, veh, fill_t, fill_f, fill_n,
+                cpl, profile_x, profile_g, adh, k, s, cf, bf, pf, gf, uf, af
+            )  # fmt: skip
     error_estimate(k, h, err)
     return error_norm(y, y1, err, atol, rtol)
 
@@ -341,8 +366,7 @@ def _put_sample(times, states, stucks, directions, row, t, y, stuck, direction):
         directions[row, c] = direction[c]
 
 
-@kernel
-def integrate(
+def _integrate_source(
     y0,
     t0,
     t_end,
@@ -355,6 +379,9 @@ def integrate(
     profile_x,
     profile_g,
     adh,
+    vt,
+    ct,
+    equipped,
     atol,
     rtol,
     output_step,
@@ -369,7 +396,6 @@ def integrate(
     the first ``n_out`` rows are written."""
     model = (veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh)
     m = y0.shape[0]
-    cpl = model[4]
     k = np.zeros((7, m))
     y = y0.copy()
     y1 = np.zeros(m)
@@ -378,6 +404,7 @@ def integrate(
     err = np.zeros(m)
     coef = np.zeros((5, m))
     out = force_buffers(n)
+    work = passes_work(n)  # used by the copy for long trains only
     stuck = np.zeros(n, np.int64)
     direction = np.ones(n)
     for i in range(n):
@@ -447,8 +474,8 @@ def integrate(
             break
         en = _attempt(
             t, h, y, y1, err, k, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl,
-            profile_x, profile_g, adh, out[0], out[1], out[2], out[3], out[4], out[5], atol,
-            rtol, t_cap
+            profile_x, profile_g, adh, vt, ct, equipped, out[0], out[1], out[2], out[3], out[4],
+            out[5], work, atol, rtol, t_cap
         )  # fmt: skip
         nfev += 6
         if not np.isfinite(en):
@@ -546,16 +573,53 @@ def integrate(
     )  # fmt: skip
 
 
+def _specialised(func: Callable[..., Any], name: str, **constants: Any) -> Callable[..., Any]:
+    """A copy of ``func`` named ``name`` whose module globals ``constants`` are replaced.
+
+    Numba prunes a branch on a module constant before it compiles, so each copy compiles
+    only its own side of ``if LONG_TRAIN:``. A branch decided at run time cost the founding
+    case 8 % (numba counts the references of the arrays inlined into either side, on every
+    trial step). Each copy has its own name, and so its own entry in numba's disk cache."""
+    namespace = dict(func.__globals__)
+    namespace.update(constants)
+    copy = types.FunctionType(func.__code__, namespace, name, func.__defaults__)
+    copy.__qualname__ = name
+    copy.__doc__ = func.__doc__
+    return copy
+
+
+LONG_TRAIN = False
+"""In the copies of the driver for long trains True: the stages take the right-hand side's
+SIMD passes (:func:`brakewave.physics.motion.rhs_passes`, from
+:data:`brakewave.physics.motion.PASSES_FROM` vehicles on)."""
+_attempt = kernel(inline="always")(_attempt_source)
+integrate = kernel(_integrate_source)
+integrate.__doc__ = _integrate_source.__doc__
+_attempt_long = kernel(inline="always")(
+    _specialised(_attempt_source, "_attempt_long", LONG_TRAIN=True)
+)
+integrate_long = kernel(_specialised(_integrate_source, "integrate_long", _attempt=_attempt_long))
+"""The driver for trains of :data:`brakewave.physics.motion.PASSES_FROM` vehicles or more
+(:func:`run` chooses)."""
+
+
+_NO_TABLES = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(0, np.int64))
+"""Stand-ins for :attr:`brakewave.assembly.Problem.passes_tables` in :func:`integrate`,
+which does not read them (working them out cost the founding case 1 %)."""
+
+
 def run(problem, capacity: int | None = None) -> RawSolution:
     """Integrate an assembled :class:`~brakewave.assembly.Problem` with the fast engine.
     ``capacity``: output rows to reserve (default :func:`sample_capacity`)."""
     p = problem
     if capacity is None:
         capacity = sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size)
+    long_train = p.n >= PASSES_FROM
+    tables = p.passes_tables if long_train else _NO_TABLES  # (unread by the short copy)
     (t, y, stuck, direction, n_out, peaks, stop_time, status, accepted, rejected, nfev, t_last,
-     failure_component) = integrate(
-        p.y0, p.t0, p.t_end, p.n, *p.model, p.atol, p.rtol, p.output_step, p.max_steps, p.corners,
-        p.hold_until, capacity
+     failure_component) = (integrate_long if long_train else integrate)(
+        p.y0, p.t0, p.t_end, p.n, *p.model, *tables, p.atol, p.rtol, p.output_step,
+        p.max_steps, p.corners, p.hold_until, capacity
     )  # fmt: skip
     # The rows written, as views: a copy would touch their pages once more, and the rows
     # reserved beyond them were never touched (sample_capacity).

@@ -47,7 +47,16 @@ this too changed no result (it cut the 200-coach train's time by about a fifth).
 right-hand side makes one pass along the train, each coupling evaluated in the turn of the
 vehicle ahead of it and each vehicle's equation of motion formed as soon as its forces are
 known (a second pass over the vehicles cost about 5 % more, a separate pass over the
-couplings 2–5 %).
+couplings 2–5 %). For trains of 64 vehicles or more the fast engine takes SIMD passes instead
+(:func:`brakewave.physics.motion.rhs_passes`, 0.76 of the time for 200 coaches), in a second
+compiled copy of its driver (:mod:`brakewave.engines.fast`). Two things numba does decided
+its shape (2026-12-17): a function inlined with ``inline="always"`` that takes an array
+keeps the loop calling it from being vectorised, so the coupling pass reads its table in
+the loop itself and is a function of its own; and a block that uses arrays under a branch
+decided at run time (the choice between the two right-hand sides, or a call inlined into a
+branch) makes numba count the arrays' references on every evaluation, which doubled a
+10-vehicle train's right-hand side. Hence two copies of the driver, each compiled with the
+other branch pruned (a module constant), rather than a choice inside it.
 """
 
 from __future__ import annotations

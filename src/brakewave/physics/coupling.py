@@ -33,13 +33,32 @@ direction, and it moves between the two over about δ_z (``transition_stroke``) 
 after a reversal. Unlike a switch on the sign of ḋ, this transition is rate-independent and
 behaves like a stiff spring rather than a large damper, so an explicit adaptive integrator
 keeps long steps (see docs/model.md, "Numerics").
+
+For long trains (:data:`brakewave.physics.motion.PASSES_FROM` vehicles or more) the fast
+engine evaluates all couplings in one loop that LLVM turns into SIMD instructions (four
+couplings at a time with AVX2), :func:`coupling_pass`. For that, the loading curve is written
+without branches, as a sum of clipped ramps (the same piecewise-linear curve)::
+
+    F_L(s) = (P_o/Δx_1)·clip(s, 0, Δx_1) + c_1·clip(s − Δx_1, 0, Δx_2 − Δx_1)
+             + c_2·clip(s − Δx_2, 0, stroke − Δx_2) + c_solid·max(0, s − stroke)
+
+and both sides are evaluated for every coupling (the side not loaded has s ≤ 0 and gives 0).
+The parameters are read from :func:`coupling_table`, the rows of all couplings transposed into
+one row per parameter (contiguous along the train), with the ramps' slopes and widths worked
+out once. :func:`coupling_force` and :func:`side_loading_force` are the same law branch by
+branch, for shorter trains (where the branches cost less than evaluating both sides), the
+peak search and the rest of the package; the two forms agree to rounding
+(tests/unit/physics/test_passes.py, test_coupling.py).
 """
 
 from __future__ import annotations
 
+import numpy as np
+
 from brakewave.numerics.compile import kernel
 
 __all__ = [
+    "COUPLING_TABLE_ROWS",
     "C_BETA",
     "C_DAMPING",
     "C_TRANSITION",
@@ -47,6 +66,7 @@ __all__ = [
     "T_OFFSET",
     "coupling_force",
     "coupling_stored_energy",
+    "coupling_table",
     "hysteresis_rate",
     "side_loading_force",
     "side_loading_work",
@@ -59,6 +79,41 @@ T_OFFSET = 9
 C_DAMPING = 18
 C_TRANSITION = 19
 N_COUPLING_PARAMS = 20
+
+# Row layout of :func:`coupling_table` (one row per parameter, one column per coupling). Each
+# side has SIDE_ROWS rows, the buffers' first, the draw gear's from SIDE_ROWS on.
+R_SLACK, R_X1, R_SLOPE_0, R_C1, R_WIDTH_1, R_X2, R_C2, R_WIDTH_2, R_STROKE, R_SOLID = range(10)
+R_ELASTIC, R_HYSTERESIS = 10, 11  # 1 − β_0/2 and β_0/2
+SIDE_ROWS = 12
+R_DAMPING, R_TRANSITION = 2 * SIDE_ROWS, 2 * SIDE_ROWS + 1
+COUPLING_TABLE_ROWS = 2 * SIDE_ROWS + 2
+
+
+def coupling_table(cpl: np.ndarray) -> np.ndarray:
+    """The parameters of all couplings ``cpl`` (rows in the layout above) as the compiled
+    coupling pass reads them: shape (COUPLING_TABLE_ROWS, number of couplings), C-contiguous,
+    the slopes and widths of the ramps of the module docstring worked out."""
+    table = np.empty((COUPLING_TABLE_ROWS, cpl.shape[0]))
+    for o, k in ((0, 0), (SIDE_ROWS, T_OFFSET)):
+        x1 = cpl[:, k + S_PRECOMPRESSION]
+        x2 = cpl[:, k + S_INFLECTION]
+        stroke = cpl[:, k + S_STROKE]
+        beta = cpl[:, k + C_BETA]
+        table[o + R_SLACK] = cpl[:, k + S_SLACK]
+        table[o + R_X1] = x1
+        table[o + R_SLOPE_0] = cpl[:, k + S_PRELOAD] / x1  # Δx_1 > 0 (components.coupling)
+        table[o + R_C1] = cpl[:, k + S_C1]
+        table[o + R_WIDTH_1] = x2 - x1
+        table[o + R_X2] = x2
+        table[o + R_C2] = cpl[:, k + S_C2]
+        table[o + R_WIDTH_2] = stroke - x2
+        table[o + R_STROKE] = stroke
+        table[o + R_SOLID] = cpl[:, k + S_SOLID]
+        table[o + R_ELASTIC] = 1.0 - 0.5 * beta
+        table[o + R_HYSTERESIS] = 0.5 * beta
+    table[R_DAMPING] = cpl[:, C_DAMPING]
+    table[R_TRANSITION] = cpl[:, C_TRANSITION]
+    return table
 
 
 @kernel
@@ -117,6 +172,59 @@ def side_loading_work(s, cpl, j, k):
     f3 = f2 + c2 * u
     u = s - stroke
     return work + f3 * u + 0.5 * cpl[j, k + S_SOLID] * u * u
+
+
+@kernel
+def _ramps(s, x1, slope_0, c1, width_1, x2, c2, width_2, stroke, solid):
+    """F_L(s) of one side as the sum of clipped ramps (module docstring); 0 for s ≤ 0."""
+    return (
+        slope_0 * min(max(s, 0.0), x1)
+        + c1 * min(max(s - x1, 0.0), width_1)
+        + c2 * min(max(s - x2, 0.0), width_2)
+        + solid * max(s - stroke, 0.0)
+    )
+
+
+@kernel
+def _combined(d_rate, z, s_buffers, s_draw, f_buffers, f_draw, ct, j):
+    """The coupling force from its sides' loading forces (module docstring)."""
+    elastic = ct[R_ELASTIC, j] * f_buffers - ct[SIDE_ROWS + R_ELASTIC, j] * f_draw
+    hysteresis = ct[R_HYSTERESIS, j] * f_buffers + ct[SIDE_ROWS + R_HYSTERESIS, j] * f_draw
+    contact = (s_buffers > 0.0) | (s_draw > 0.0)
+    damping = ct[R_DAMPING, j] * d_rate if contact else 0.0  # no force through open slack
+    return elastic + hysteresis * min(max(z, -1.0), 1.0) + damping
+
+
+@kernel
+def coupling_pass(deflection, speed_ahead, speed_behind, hysteresis, ct, forces, rates, changes):
+    """All couplings at once, from the slices of the state (deflections, the speeds of the
+    vehicles ahead of and behind each coupling, hysteresis states): their forces, deflection
+    rates and hysteresis rates into ``forces``, ``rates`` and ``changes``, in a loop that
+    LLVM runs four couplings at a time. The law is :func:`coupling_force`'s, in the
+    branch-free form of the module docstring, with the table's reads written into the loop
+    (a loop that calls a function taking the table, inlined by numba, is not vectorised).
+    A function of its own, called once per evaluation: inlined into the right-hand side,
+    its loop was not vectorised either."""
+    b, t = 0, SIDE_ROWS
+    for j in range(deflection.shape[0]):
+        d = deflection[j]
+        d_rate = speed_behind[j] - speed_ahead[j]
+        z = hysteresis[j]
+        s_buffers = d - ct[b + R_SLACK, j]
+        s_draw = -d - ct[t + R_SLACK, j]
+        f_buffers = _ramps(
+            s_buffers, ct[b + R_X1, j], ct[b + R_SLOPE_0, j], ct[b + R_C1, j],
+            ct[b + R_WIDTH_1, j], ct[b + R_X2, j], ct[b + R_C2, j], ct[b + R_WIDTH_2, j],
+            ct[b + R_STROKE, j], ct[b + R_SOLID, j],
+        )  # fmt: skip
+        f_draw = _ramps(
+            s_draw, ct[t + R_X1, j], ct[t + R_SLOPE_0, j], ct[t + R_C1, j],
+            ct[t + R_WIDTH_1, j], ct[t + R_X2, j], ct[t + R_C2, j], ct[t + R_WIDTH_2, j],
+            ct[t + R_STROKE, j], ct[t + R_SOLID, j],
+        )  # fmt: skip
+        forces[j] = _combined(d_rate, z, s_buffers, s_draw, f_buffers, f_draw, ct, j)
+        rates[j] = d_rate
+        changes[j] = (d_rate - z * abs(d_rate)) / ct[R_TRANSITION, j]
 
 
 @kernel(inline="always")

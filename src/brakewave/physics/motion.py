@@ -52,20 +52,26 @@ from brakewave.physics.brakes import (
     rail_window,
     track_brake_force,
 )
-from brakewave.physics.coupling import coupling_force, hysteresis_rate
+from brakewave.physics.coupling import coupling_force, coupling_pass, hysteresis_rate
 from brakewave.physics.resistance import GRAVITY, running_resistance
 
 __all__ = [
     "EQUIPMENT",
+    "HOT_COLUMNS",
     "N_VEHICLE_PARAMS",
+    "PASSES_FROM",
+    "equipped_vehicles",
     "evaluate_forces",
     "evaluate_samples",
     "force_buffers",
     "holding_margin",
+    "passes_work",
     "rhs_kernel",
+    "rhs_passes",
     "state_size",
     "train_rhs",
     "vehicle_positions",
+    "vehicle_table",
 ]
 
 EQUIPMENT = True
@@ -119,6 +125,29 @@ dump, reapply and switch times [1/s] (brakewave.physics.adhesion)."""
 V_MG_RISE = V_WSP_SWITCH + 1
 """Rise time of the track or eddy-current brake's force once lowered [s] (0: at once)."""
 N_VEHICLE_PARAMS = V_MG_RISE + 1
+HOT_COLUMNS = V_FILL_LAST + 1
+"""The columns every evaluation reads for every vehicle, in :func:`vehicle_table`."""
+
+W_FORCE, W_FRACTION, W_PLACE, W_POWER, W_POWER_2 = range(5)
+"""Rows of the scratch array ``work`` of :func:`passes_work` (n + 1 columns), for
+:func:`rhs_passes`: the coupling forces with a zero ahead of the train and one behind it,
+the pressure fractions, the vehicles' track positions, and two rows of powers to be
+summed."""
+W_ROWS = 5
+
+
+@kernel
+def passes_work(n):
+    """The scratch rows of :func:`rhs_passes` for a train of ``n`` (rows W_FORCE …)."""
+    return np.zeros((W_ROWS, n + 1))
+
+
+PASSES_FROM = 64
+"""Trains of this many vehicles or more take the right-hand side's SIMD passes
+(:func:`rhs_passes`) in the fast engine, shorter ones its single pass (:func:`rhs_kernel`).
+Measured on 2026-12-17 (whole engine, alternated in one process, against the single pass):
+0.76 of the time for 200 coaches, 0.89 for 70, 1.07 for 50; the passes' fixed costs (a loop
+per quantity, slices, run-time checks) pay off from about 60 vehicles."""
 
 
 def vehicle_positions(states: np.ndarray, n: int) -> np.ndarray:
@@ -142,6 +171,152 @@ def _gradient_at(position, profile_x, profile_g):
     while k + 1 < profile_x.shape[0] and profile_x[k + 1] <= position:
         k += 1
     return profile_g[k]
+
+
+@kernel
+def _sum(values, count):
+    """Σ values[:count], in four partial sums (so the additions need not wait on each other;
+    the order is fixed, so the result is the same run after run)."""
+    s0 = s1 = s2 = s3 = 0.0
+    k = 0
+    while k + 4 <= count:
+        s0 += values[k]
+        s1 += values[k + 1]
+        s2 += values[k + 2]
+        s3 += values[k + 3]
+        k += 4
+    while k < count:
+        s0 += values[k]
+        k += 1
+    return (s0 + s1) + (s2 + s3)
+
+
+@kernel(inline="always")
+def _rhs_passes(
+    t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, profile_x, profile_g, adh, vt, ct,
+    equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out, used_out,
+    available_out, work,
+):  # fmt: skip
+    """:func:`rhs_kernel` for long trains, in passes along the train, each a loop simple
+    enough for LLVM to run it four vehicles or couplings at a time in SIMD instructions: the
+    couplings (:func:`brakewave.physics.coupling.coupling_pass`, branch-free, from the
+    coupling table ``ct``), the seed model's disc brakes, and the equations of motion, which
+    read the vehicles' parameters from ``vt``, the hot columns of ``veh`` transposed (one row
+    per parameter, contiguous along the train). Only the filling diagrams and, for the
+    vehicles listed in ``equipped``, the brake equipment beyond the seed model
+    (:func:`_equipped_brake`, the same code as :func:`rhs_kernel`'s, which has it inline:
+    called there, inlined into a branch, it made numba count the references of its arrays
+    on every evaluation, 1.4 times the founding case's time) are evaluated vehicle by
+    vehicle. The loops address their arrays through slices, one array per stream, so that
+    LLVM can prove them independent with few run-time checks (writing two streams into one
+    row of ``dydt`` it cannot)."""
+    m = n - 1
+    n2 = 2 * n
+    force = work[W_FORCE]  # force[1 + j] = P_j, and 0 ahead of the train and behind it
+    force[0] = 0.0
+    force[n] = 0.0
+    # the couplings (module docstring of brakewave.physics.coupling)
+    deflection = y[1:n]
+    speed_ahead = y[n : n2 - 1]
+    speed_behind = y[n + 1 : n2]
+    hysteresis = y[n2 : n2 + m]
+    deflection_rate = dydt[stage, 1:n]
+    hysteresis_change = dydt[stage, n2 : n2 + m]
+    forces = force[1:n]
+    coupling_pass(
+        deflection, speed_ahead, speed_behind, hysteresis, ct, forces, deflection_rate,
+        hysteresis_change
+    )  # fmt: skip
+    power = work[W_POWER]
+    for j in range(m):
+        coupling_out[j] = forces[j]
+        power[j] = forces[j] * deflection_rate[j]
+    dydt[stage, 4 * n + 1] = _sum(power, m)
+    dydt[stage, 0] = y[n]
+    # the cylinder pressures along the filling diagrams
+    fraction = work[W_FRACTION]
+    for i in range(n):
+        tau = t - vt[V_START, i]
+        if tau <= 0.0:
+            fraction[i] = 0.0
+        elif tau >= vt[V_FILL_END, i]:
+            fraction[i] = vt[V_FILL_LAST, i]
+        else:
+            fraction[i] = pressure_fraction(tau, fill_t, fill_f, i, fill_n[i])
+    # gravity, and where needed the track position of each vehicle's centre
+    wsp = y.shape[0] > 4 * n + 2  # the WSP has states
+    place = work[W_PLACE]
+    if profile_x.shape[0] > 1 or (EQUIPMENT and wsp):
+        position = y[0]
+        for i in range(n):
+            if i > 0:
+                position += y[i]
+            place[i] = position - vt[V_OFFSET, i]
+    if profile_x.shape[0] == 1:
+        grade = profile_g[0]
+        for i in range(n):
+            gravity_out[i] = vt[V_MASS, i] * GRAVITY * grade
+    else:
+        for i in range(n):
+            grade = _gradient_at(place[i], profile_x, profile_g)
+            gravity_out[i] = vt[V_MASS, i] * GRAVITY * grade
+    # the seed model's disc brakes, eq. (2), constant pad friction
+    for i in range(n):
+        p = vt[V_PMAX, i] * fraction[i]
+        pressure_out[i] = p
+        brake_out[i] = disc_brake_force(
+            p, vt[V_AREA, i], vt[V_OPPOSING, i], vt[V_GAIN, i], vt[V_FRICTION, i]
+        )
+    if EQUIPMENT:
+        for i in range(n):
+            used_out[i] = brake_out[i]
+        for e in range(equipped.shape[0]):
+            _equipped_brake(
+                equipped[e], t, y, n, wsp, veh, adh, fraction[equipped[e]],
+                place[equipped[e]], dydt, stage, brake_out, pressure_out, used_out, available_out
+            )  # fmt: skip
+    # the equation of motion of each vehicle (module docstring); the work integrands use the
+    # signed speed along the motion, direction·v (= |v| while the vehicle moves, and smooth
+    # where a trial stage runs past a stop: |v| has a kink there, which made the stopping
+    # step's work integrals, and so the energy audit, wrong by 1e-4)
+    speed = y[n:n2]
+    acceleration = dydt[stage, n:n2]
+    brake_work = dydt[stage, 3 * n - 1 : 4 * n - 1]
+    resistance_power = work[W_POWER]
+    gravity_power = work[W_POWER_2]
+    for i in range(n):
+        v = speed[i]
+        brake = brake_out[i]
+        gravity = gravity_out[i]
+        along = direction[i] * v
+        resistance = running_resistance(
+            abs(v), vt[V_RES_A, i], vt[V_RES_B, i], vt[V_RES_C, i], vt[V_RES_DV, i]
+        )
+        net = -direction[i] * (brake + resistance) - gravity + force[i + 1] - force[i]
+        held = stuck[i] != 0
+        acceleration[i] = 0.0 if held else net / vt[V_INERTIA, i]
+        brake_work[i] = 0.0 if held else brake * along
+        resistance_power[i] = 0.0 if held else resistance * along
+        gravity_power[i] = 0.0 if held else gravity * v
+    dydt[stage, 4 * n - 1] = _sum(resistance_power, n)
+    dydt[stage, 4 * n] = _sum(gravity_power, n)
+    _lagged_wsp(y, n, wsp, veh, available_out, dydt, stage)
+
+
+@kernel(inline="always")
+def _lagged_wsp(y, n, wsp, veh, available_out, dydt, stage):
+    """The rates of the lagged WSP limits, dL/dt = (η A − L)/τ (cycles: _equipped_brake), as
+    :func:`rhs_kernel` has them inline (called there, 1 % slower on the founding case)."""
+    if EQUIPMENT and wsp:
+        for i in range(n):
+            if veh[i, V_WSP_UTIL] > 0.0 and veh[i, V_WSP_CYCLE] > 0.0:
+                continue
+            rate = 0.0
+            if veh[i, V_WSP_UTIL] > 0.0:
+                usable = veh[i, V_WSP_UTIL] * available_out[i] * veh[i, V_MASS] * GRAVITY
+                rate = (usable - y[4 * n + 2 + i]) / veh[i, V_WSP_TAU]
+            dydt[stage, 4 * n + 2 + i] = rate
+            dydt[stage, 5 * n + 2 + i] = 0.0
 
 
 @kernel(inline="always")
@@ -185,7 +360,9 @@ def rhs_kernel(
     views in the compiled inner loop). The parameter arrays are those of
     :attr:`brakewave.assembly.Problem.model`; :func:`train_rhs` is the same with them (and the
     buffers) as tuples. The arrays are passed one by one on the integrator's hot path because
-    numba's code is about 10 % faster that way.
+    numba's code is about 10 % faster that way. In the fast engine, trains of
+    :data:`PASSES_FROM` vehicles or more take :func:`rhs_passes` instead (the same laws in
+    SIMD passes; the two agree to rounding, tests/unit/physics/test_passes.py).
     """
     dydt[stage, 0] = y[n]
     coupling_power = 0.0
@@ -327,6 +504,125 @@ def rhs_kernel(
 
 
 @kernel(inline="always")
+def rhs_passes(
+    t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh, vt,
+    ct, equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out, used_out,
+    available_out, work,
+):  # fmt: skip
+    """:func:`rhs_kernel` in SIMD passes (:func:`_rhs_passes`), for trains of
+    :data:`PASSES_FROM` vehicles or more; the same arguments and ``vt``, ``ct``, ``equipped``
+    (:attr:`brakewave.assembly.Problem.passes_tables`) and ``work`` (:func:`passes_work`)."""
+    _rhs_passes(
+        t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, profile_x, profile_g, adh,
+        vt, ct, equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out,
+        used_out, available_out, work
+    )  # fmt: skip
+
+
+@kernel(inline="always")
+def _equipped_brake(
+    i, t, y, n, wsp, veh, adh, fraction, place, dydt, stage, brake_out, pressure_out, used_out,
+    available_out,
+):  # fmt: skip
+    """The brake force of vehicle i with the equipment beyond the seed model: position R's
+    high-power stage, the friction laws other than constant pad friction, the WSP on the
+    available adhesion, and a track or eddy-current brake (:func:`rhs_kernel` calls it for
+    the vehicles of :func:`equipped_vehicles`; it overwrites their pressure, brake force and
+    adhesion used, and writes the WSP valve's rates)."""
+    p = veh[i, V_PMAX] * fraction
+    speed = abs(y[n + i])
+    if speed > veh[i, V_HP_SPEED]:  # position R, high-power stage
+        p *= veh[i, V_HP_FACTOR]
+    pressure_out[i] = p
+    law = int(veh[i, V_LAW])
+    if law == CONSTANT:
+        demand = disc_brake_force(
+            p, veh[i, V_AREA], veh[i, V_OPPOSING], veh[i, V_GAIN], veh[i, V_FRICTION]
+        )
+    else:
+        k1 = veh[i, V_FRICTION]
+        if law == CURVE:
+            k1 = curve_value(veh, i, V_CURVE_COUNT, V_CURVE, CURVE_WIDTH, speed)
+            law = CONSTANT
+        k = (k1, veh[i, V_K2], veh[i, V_K3], veh[i, V_K4], veh[i, V_K5])
+        demand = friction_brake_force(
+            p,
+            speed,
+            veh[i, V_AREA],
+            veh[i, V_OPPOSING],
+            veh[i, V_GAIN],
+            veh[i, V_ELEMENT_GAIN],
+            law,
+            k,
+        )
+    if wsp and veh[i, V_WSP_UTIL] > 0.0:
+        where = place  # track position of the vehicle's centre
+        if veh[i, V_ADH_DX] > 0.0:  # a field along the track
+            mu = available_adhesion(
+                where - veh[i, V_ADH_X0], veh[i, V_ADH_DX], adh, i, veh[i, V_ADH_MEAN]
+            )
+        else:
+            mu = available_adhesion(t, veh[i, V_ADH_DT], adh, i, veh[i, V_ADH_MEAN])
+        mu *= section_factor(where, veh, i, V_ADH_SECTION, SECTION_WIDTH)
+        grip = mu * veh[i, V_MASS] * GRAVITY
+        if veh[i, V_WSP_CYCLE] > 0.0:  # dump and reapply: states δ_i and s_i
+            demand, deficit_rate, mode_rate = wsp_cycle(
+                demand,
+                y[4 * n + 2 + i],
+                y[5 * n + 2 + i],
+                grip,
+                veh[i, V_WSP_LOW],
+                veh[i, V_WSP_DUMP],
+                veh[i, V_WSP_REAPPLY],
+                veh[i, V_WSP_SWITCH],
+                speed,
+            )
+            dydt[stage, 4 * n + 2 + i] = deficit_rate
+            dydt[stage, 5 * n + 2 + i] = mode_rate
+        else:
+            demand = min(demand, y[4 * n + 2 + i], grip)
+        available_out[i] = mu  # (left at NaN, its initial value, without WSP)
+    used_out[i] = demand
+    brake = demand
+    if veh[i, V_MG_FORCE] > 0.0:
+        mu = curve_value(veh, i, V_MG_COUNT, V_MG_CURVE, CURVE_WIDTH, speed)
+        start, end = rail_window(t, veh, i, V_MG_STARTS, V_MG_ENDS)
+        brake += track_brake_force(
+            t,
+            speed,
+            start,
+            end,
+            veh[i, V_MG_FORCE],
+            veh[i, V_MG_RELEASE],
+            mu,
+            veh[i, V_MG_RISE],
+        )
+    brake_out[i] = brake
+
+
+def equipped_vehicles(veh: np.ndarray, wsp: bool) -> np.ndarray:
+    """Indices of the vehicles whose brake force needs more than the seed model's disc brake
+    with constant pad friction (:func:`_equipped_brake`): a high-power stage, another
+    friction law, a WSP limit (when the WSP has states, ``wsp``), or a track or eddy-current
+    brake. Empty when the package is compiled without the equipment (:data:`EQUIPMENT`)."""
+    if not EQUIPMENT:
+        return np.zeros(0, np.int64)
+    needs = (
+        np.isfinite(veh[:, V_HP_SPEED])
+        | (veh[:, V_LAW] != CONSTANT)
+        | (veh[:, V_MG_FORCE] > 0.0)
+        | ((veh[:, V_WSP_UTIL] > 0.0) & wsp)
+    )
+    return np.flatnonzero(needs).astype(np.int64)
+
+
+def vehicle_table(veh: np.ndarray) -> np.ndarray:
+    """The columns of ``veh`` that every evaluation reads for every vehicle (the first
+    HOT_COLUMNS), transposed: row k holds column k of all vehicles, C-contiguous."""
+    return np.ascontiguousarray(veh[:, :HOT_COLUMNS].T)
+
+
+@kernel(inline="always")
 def evaluate_forces(t, y, n, model, out):
     """The forces of :func:`rhs_kernel` at (t, y) in the tuple of buffers ``out`` =
     ``(coupling, brake, pressure, gravity, used, available)`` (:func:`force_buffers`), with
@@ -347,7 +643,8 @@ def evaluate_forces(t, y, n, model, out):
 
 @kernel(inline="always")
 def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
-    """:func:`rhs_kernel` with the tuples of :func:`evaluate_forces`."""
+    """:func:`rhs_kernel` with the tuples of :func:`evaluate_forces` (the single pass for
+    trains of any length: the reference engine, the samples and the events use it)."""
     veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh = model
     cf, bf, pf, gf, uf, af = out
     rhs_kernel(

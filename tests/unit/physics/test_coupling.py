@@ -285,3 +285,29 @@ def test_z_stays_within_bounds_under_reversals():
     # z obeys ż = (ḋ − z|ḋ|)/δ: |z| ≤ 1 is invariant; allow integrator rounding.
     assert np.all(np.abs(z) <= 1.0 + 1e-9)
     assert z.max() > 0.99 and z.min() < -0.99
+
+
+def test_the_branch_free_coupling_pass_is_the_coupling_law():
+    """The SIMD coupling pass of long trains (sums of clipped ramps, both sides evaluated)
+    gives coupling_force's forces (branch by branch) and hysteresis_rate's rates, to
+    rounding, across the slack, every branch of both sides and the solid ends, with the
+    hysteresis state beyond ±1 and at rest."""
+    rng = np.random.default_rng(5)
+    count = 4001
+    reach = [BUFFERS["slack"] + BUFFERS["stroke"], DRAW["slack"] + DRAW["stroke"]]
+    d = rng.uniform(-1.2 * reach[1], 1.2 * reach[0], count)
+    d[:5] = [0.0, BUFFERS["slack"], -DRAW["slack"], 1e-12, -1e-12]
+    ahead = rng.uniform(0.0, 30.0, count)
+    behind = ahead + rng.uniform(-2.0, 2.0, count)
+    behind[5] = ahead[5]  # at rest relative to each other
+    z = rng.uniform(-1.5, 1.5, count)
+    cpl = np.repeat(CPL, count, axis=0)
+    forces, rates, changes = np.zeros(count), np.zeros(count), np.zeros(count)
+    pc.coupling_pass(d, ahead, behind, z, pc.coupling_table(cpl), forces, rates, changes)
+    for j in range(count):
+        rate = behind[j] - ahead[j]
+        assert rates[j] == rate
+        # sums of a few products of O(1e6) N: 1e-12 relative plus 1e-8 N
+        expected = pc.coupling_force(d[j], rate, z[j], cpl, j)
+        assert_allclose(forces[j], expected, rtol=1e-12, atol=1e-8)
+        assert_allclose(changes[j], pc.hysteresis_rate(rate, z[j], cpl, j), rtol=1e-14)
