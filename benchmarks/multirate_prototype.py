@@ -301,8 +301,7 @@ def main() -> None:
     args = parser.parse_args()
     n = args.vehicles
     p = assemble(long_train(n))
-    veh, fill_t, fill_f, fill_n = p.model[:4]
-    cpl = p.model[9]  # the coupling table (brakewave.physics.coupling.coupling_table)
+    veh, fill_t, fill_f, fill_n, cpl = p.model[:5]
     model = (veh, fill_t, fill_f, fill_n, cpl)
     parts = (slice(1, n), slice(n, 2 * n), slice(2 * n, 3 * n - 1))  # d, v, z of the engine
     y0 = np.concatenate([p.y0[s] for s in parts])
