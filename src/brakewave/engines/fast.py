@@ -605,7 +605,7 @@ integrate_long = kernel(_specialised(_integrate_source, "integrate_long", _attem
 
 _NO_TABLES = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(0, np.int64))
 """Stand-ins for :attr:`brakewave.assembly.Problem.passes_tables` in :func:`integrate`,
-which does not read them (working them out cost the founding case 1 %)."""
+which does not read them (the tables are worked out for long trains only)."""
 
 
 def run(problem, capacity: int | None = None) -> RawSolution:
