@@ -264,10 +264,12 @@ def friction_brake_force(pressure, speed, area, opposing_force, gain, elem_gain,
     return piston * gain * mu
 
 
-@kernel
+@kernel(inline="always")
 def disc_brake_force(pressure, area, opposing_force, gain, friction):
     """Retarding force F_f [N] of one vehicle's disc brakes with constant pad friction, seed
-    eq. (2): ``max(0, A p − F_R − R_reg) · C_d · μ_g`` (``gain`` = C_d)."""
+    eq. (2): ``max(0, A p − F_R − R_reg) · C_d · μ_g`` (``gain`` = C_d). Inlined by numba (it
+    takes scalars only, so there are no references to count): called, LLVM did not inline it
+    into the right-hand side's SIMD pass of the disc brakes, and the pass was not vectorised."""
     piston = area * pressure - opposing_force
     if piston <= 0.0:
         return 0.0

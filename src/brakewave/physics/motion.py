@@ -230,7 +230,8 @@ def _rhs_passes(
     power = work[W_POWER]
     for j in range(m):
         coupling_out[j] = forces[j]
-        power[j] = forces[j] * deflection_rate[j]
+    for j in range(m):  # (reading forces here, a row of work as power is, is not vectorised)
+        power[j] = coupling_out[j] * deflection_rate[j]
     dydt[stage, 4 * n + 1] = _sum(power, m)
     dydt[stage, 0] = y[n]
     # the cylinder pressures along the filling diagrams

@@ -83,8 +83,10 @@ def resistance_coefficients(law, mass: float) -> tuple[float, float, float, floa
     return _LAWS[law.law](law, mass)
 
 
-@kernel
+@kernel(inline="always")
 def running_resistance(speed, a, b, c, headwind):
-    """Running resistance R [N] at ``speed`` [m/s] ≥ 0: ``a + b·v + c·(v + Δv)²``."""
+    """Running resistance R [N] at ``speed`` [m/s] ≥ 0: ``a + b·v + c·(v + Δv)²``. Inlined by
+    numba (scalars only): called, it kept the SIMD pass of the equations of motion
+    (:func:`brakewave.physics.motion.rhs_passes`) from being vectorised."""
     w = speed + headwind
     return a + b * speed + c * w * w
