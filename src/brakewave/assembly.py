@@ -105,6 +105,13 @@ class Problem:
         )
 
     @functools.cached_property
+    def plain(self) -> bool:
+        """Whether no vehicle has brake equipment beyond the seed model
+        (:func:`brakewave.physics.motion.equipped_vehicles`): the fast engine then integrates
+        with the right-hand side compiled without it."""
+        return pm.equipped_vehicles(self.veh, self.y0.size > pm.state_size(self.n)).size == 0
+
+    @functools.cached_property
     def passes_tables(self) -> tuple:
         """What the right-hand side's SIMD passes for long trains read besides :attr:`model`
         (:func:`brakewave.physics.motion.rhs_passes`), worked out once per problem:

@@ -190,19 +190,21 @@ _COMPILING = (
 _said_compiling = False
 
 
-def _say_if_compiling(engine: str, vehicles: int) -> None:
+def _say_if_compiling(engine: str, scenario: Any) -> None:
     """Say once on stderr that the kernels are being compiled when numba's disk cache holds
-    none for this engine (a first run is otherwise silent for up to a minute)."""
+    none for this engine and train (a first run is otherwise silent for up to a minute)."""
     global _said_compiling
+    from brakewave.errors import ScenarioError
     from brakewave.numerics.compile import is_cached
     from brakewave.physics.motion import evaluate_samples
 
     kernels = [evaluate_samples]
     if engine == "fast":
-        from brakewave.engines.fast import integrate, integrate_long
-        from brakewave.physics.motion import PASSES_FROM
+        from brakewave.assembly import assemble
+        from brakewave.engines.fast import driver
 
-        kernels.append(integrate_long if vehicles >= PASSES_FROM else integrate)
+        with contextlib.suppress(ScenarioError):  # (the run itself reports it)
+            kernels.append(driver(assemble(scenario)))
     else:  # the reference engine calls the right-hand side and the forces from Python
         from brakewave.physics.motion import evaluate_forces, train_rhs
 
@@ -217,9 +219,7 @@ def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> 
     import brakewave
     from brakewave.errors import IntegrationError, ScenarioError
 
-    _say_if_compiling(
-        engine.value if engine else scenario.solver.engine, len(scenario.train.vehicles)
-    )
+    _say_if_compiling(engine.value if engine else scenario.solver.engine, scenario)
     try:
         with stderr.status(f"Simulating {scenario.name} …"):
             return brakewave.simulate(

@@ -32,10 +32,6 @@ chooses. A train's first run of each kind compiles its copy (about 20 s each).
 
 from __future__ import annotations
 
-import types
-from collections.abc import Callable
-from typing import Any
-
 import numpy as np
 
 from brakewave.engines.common import RawSolution
@@ -50,7 +46,7 @@ from brakewave.engines.peaks import (
     record_deflection,
     record_peak,
 )
-from brakewave.numerics.compile import kernel
+from brakewave.numerics.compile import kernel, specialised
 from brakewave.numerics.dopri import (
     C,
     component_coefficients,
@@ -76,8 +72,10 @@ from brakewave.physics.motion import (
     holding_margin,
     passes_work,
     rhs_kernel,
+    rhs_kernel_seed,
     rhs_passes,
     train_rhs,
+    train_rhs_seed,
 )
 
 __all__ = ["run"]
@@ -301,7 +299,7 @@ def _attempt_source(
     ``y1`` (its forces in ``out``) and the error estimate ``err``; returns the error norm.
     The stages take their time at most ``t_cap`` (just before the corner a step ends on, so
     that a force jumping there is seen on the step's side; ∞ otherwise)."""
-    if LONG_TRAIN:  # a constant of each compiled copy (_specialised): the other branch is pruned
+    if LONG_TRAIN:  # a constant of each compiled copy (specialised): the other branch is pruned
         for s in range(1, 7):
             stage_state(s, y, k, h, y1)
             rhs_passes(
@@ -573,21 +571,6 @@ def _integrate_source(
     )  # fmt: skip
 
 
-def _specialised(func: Callable[..., Any], name: str, **constants: Any) -> Callable[..., Any]:
-    """A copy of ``func`` named ``name`` whose module globals ``constants`` are replaced.
-
-    Numba prunes a branch on a module constant before it compiles, so each copy compiles
-    only its own side of ``if LONG_TRAIN:``. A branch decided at run time cost the founding
-    case 8 % (numba counts the references of the arrays inlined into either side, on every
-    trial step). Each copy has its own name, and so its own entry in numba's disk cache."""
-    namespace = dict(func.__globals__)
-    namespace.update(constants)
-    copy = types.FunctionType(func.__code__, namespace, name, func.__defaults__)
-    copy.__qualname__ = name
-    copy.__doc__ = func.__doc__
-    return copy
-
-
 LONG_TRAIN = False
 """In the copies of the driver for long trains True: the stages take the right-hand side's
 SIMD passes (:func:`brakewave.physics.motion.rhs_passes`, from
@@ -596,16 +579,40 @@ _attempt = kernel(inline="always")(_attempt_source)
 integrate = kernel(_integrate_source)
 integrate.__doc__ = _integrate_source.__doc__
 _attempt_long = kernel(inline="always")(
-    _specialised(_attempt_source, "_attempt_long", LONG_TRAIN=True)
+    specialised(_attempt_source, "_attempt_long", LONG_TRAIN=True)
 )
-integrate_long = kernel(_specialised(_integrate_source, "integrate_long", _attempt=_attempt_long))
+integrate_long = kernel(specialised(_integrate_source, "integrate_long", _attempt=_attempt_long))
 """The driver for trains of :data:`brakewave.physics.motion.PASSES_FROM` vehicles or more
 (:func:`run` chooses)."""
+_attempt_seed = kernel(inline="always")(
+    specialised(_attempt_source, "_attempt_seed", rhs_kernel=rhs_kernel_seed)
+)
+integrate_seed = kernel(
+    specialised(
+        _integrate_source, "integrate_seed", _attempt=_attempt_seed, train_rhs=train_rhs_seed
+    )
+)
+"""The driver for shorter trains none of whose vehicles has brake equipment beyond the seed
+model (:func:`brakewave.physics.motion.equipped_vehicles` empty), such as the founding case:
+its steps evaluate :func:`brakewave.physics.motion.rhs_kernel_seed`, compiled without that
+equipment, which the founding case would otherwise pay for unused (DESIGN.md: ≤ 10 %; it
+measured 6–10 % on the AMD EPYC host of 2026-12-17). Events and samples use the full
+right-hand side, which gives these trains the same forces."""
 
 
 _NO_TABLES = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(0, np.int64))
 """Stand-ins for :attr:`brakewave.assembly.Problem.passes_tables` in :func:`integrate`,
 which does not read them (the tables are worked out for long trains only)."""
+
+
+def driver(problem):
+    """The compiled copy of the driver that integrates ``problem``: :func:`integrate_long` for
+    a train of :data:`brakewave.physics.motion.PASSES_FROM` vehicles or more,
+    :func:`integrate_seed` for a shorter one without equipment beyond the seed model
+    (:attr:`brakewave.assembly.Problem.plain`), :func:`integrate` otherwise."""
+    if problem.n >= PASSES_FROM:
+        return integrate_long
+    return integrate_seed if problem.plain else integrate
 
 
 def run(problem, capacity: int | None = None) -> RawSolution:
@@ -614,10 +621,9 @@ def run(problem, capacity: int | None = None) -> RawSolution:
     p = problem
     if capacity is None:
         capacity = sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size)
-    long_train = p.n >= PASSES_FROM
-    tables = p.passes_tables if long_train else _NO_TABLES  # (unread by the short copy)
+    tables = p.passes_tables if p.n >= PASSES_FROM else _NO_TABLES  # (unread by the others)
     (t, y, stuck, direction, n_out, peaks, stop_time, status, accepted, rejected, nfev, t_last,
-     failure_component) = (integrate_long if long_train else integrate)(
+     failure_component) = driver(p)(
         p.y0, p.t0, p.t_end, p.n, *p.model, *tables, p.atol, p.rtol, p.output_step,
         p.max_steps, p.corners, p.hold_until, capacity
     )  # fmt: skip

@@ -64,13 +64,14 @@ from __future__ import annotations
 import ast
 import functools
 import hashlib
+import types
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numba
 
-__all__ = ["FASTMATH", "is_cached", "kernel", "source_fingerprint"]
+__all__ = ["FASTMATH", "is_cached", "kernel", "source_fingerprint", "specialised"]
 
 FASTMATH = {"nsz", "contract"}
 """A set, as numba requires (it is copied into each kernel's options; do not modify it)."""
@@ -87,6 +88,24 @@ def kernel(func: Callable[..., Any] | None = None, /, **options: Any) -> Any:
     dispatcher = numba.njit(cache=True, error_model="numpy", fastmath=FASTMATH, **options)(func)
     _key_cache_on_sources(dispatcher, Path(func.__code__.co_filename))
     return dispatcher
+
+
+def specialised(func: Callable[..., Any], name: str, **constants: Any) -> Callable[..., Any]:
+    """A copy of the Python function ``func`` named ``name`` whose module globals
+    ``constants`` are replaced, to be compiled with :func:`kernel` beside the original.
+
+    Numba prunes a branch on a module constant before it compiles, so a copy with
+    ``EQUIPMENT=False`` or ``LONG_TRAIN=True`` compiles only its own side of the branch; a
+    copy with another function in place of one it calls calls that one. A branch decided at
+    run time instead cost the founding case 8 % (numba counts the references of the arrays
+    inlined into either side on every trial step). Each copy has its own name, and so its
+    own entry in numba's disk cache."""
+    namespace = dict(func.__globals__)
+    namespace.update(constants)
+    copy = types.FunctionType(func.__code__, namespace, name, func.__defaults__)
+    copy.__qualname__ = name
+    copy.__doc__ = func.__doc__
+    return copy
 
 
 def _key_cache_on_sources(dispatcher: Any, source: Path) -> None:

@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from brakewave.components.brake import MAX_CURVE_POINTS
-from brakewave.numerics.compile import kernel
+from brakewave.numerics.compile import kernel, specialised
 from brakewave.physics.adhesion import available_adhesion, section_factor, wsp_cycle
 from brakewave.physics.brakes import (
     CONSTANT,
@@ -652,6 +652,19 @@ def train_rhs(t, y, n, stuck, direction, model, dydt, stage, out):
         t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh,
         dydt, stage, cf, bf, pf, gf, uf, af
     )  # fmt: skip
+
+
+rhs_kernel_seed = kernel(inline="always")(
+    specialised(rhs_kernel.py_func, "rhs_kernel_seed", EQUIPMENT=False)
+)
+""":func:`rhs_kernel` compiled without the brake equipment beyond the seed model (numba prunes
+it, as in the benchmark's seed-model kernel): the same derivatives for a train none of whose
+vehicles has any (:func:`equipped_vehicles` empty; the adhesion used, ``used_out``, is not
+written). The fast engine integrates such trains with it."""
+train_rhs_seed = kernel(inline="always")(
+    specialised(train_rhs.py_func, "train_rhs_seed", rhs_kernel=rhs_kernel_seed)
+)
+""":func:`train_rhs` with :func:`rhs_kernel_seed`."""
 
 
 @kernel

@@ -135,3 +135,26 @@ def test_a_long_run_is_the_same_with_either_code():
     scale = max(b.max_compression.max(), b.max_tension.max())
     assert_allclose(a.max_compression, b.max_compression, rtol=0, atol=5e-3 * scale)
     assert_allclose(a.max_tension, b.max_tension, rtol=0, atol=5e-3 * scale)
+
+
+def test_a_train_without_equipment_runs_the_seed_models_kernel_to_the_same_result():
+    """The founding case, none of whose vehicles has equipment beyond the seed model, is
+    integrated by the driver compiled without it (integrate_seed); the full driver gives the
+    same steps, states and peaks bit for bit. Trains with any equipment, and long trains,
+    take the other drivers."""
+    p = assemble(bw.load_scenario("coaches-10x30t"))
+    assert p.plain and fast.driver(p) is fast.integrate_seed
+    args = (
+        p.y0, p.t0, p.t_end, p.n, *p.model, *fast._NO_TABLES, p.atol, p.rtol, p.output_step,
+        p.max_steps, p.corners, p.hold_until,
+        fast.sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size),
+    )  # fmt: skip
+    seed, full = fast.integrate_seed(*args), fast.integrate(*args)
+    rows = seed[4]
+    assert rows == full[4] and seed[8:11] == full[8:11]  # samples, accepted, rejected, nfev
+    assert np.array_equal(seed[1][:rows], full[1][:rows])
+    assert np.array_equal(seed[5], full[5])  # the peaks
+    for case in ("coaches-10x30t-wsp", "coaches-10x40t-block-R", "coaches-10x30t-mg"):
+        equipped = assemble(bw.load_scenario(case))
+        assert not equipped.plain and fast.driver(equipped) is fast.integrate
+    assert fast.driver(assemble(_long("coaches-10x30t"))) is fast.integrate_long
