@@ -23,11 +23,13 @@ It ends when every vehicle is stuck and the command changes no brake force any m
 Compiled functions are cached on disk (:func:`brakewave.numerics.compile.kernel`), so only
 the first run of a version on a machine pays for compilation.
 
-The driver exists in two compiled copies of one source: :func:`integrate`, whose trial steps
-evaluate the right-hand side in one pass along the train, and :func:`integrate_long`, whose
-trial steps evaluate it in SIMD passes (:func:`brakewave.physics.motion.rhs_passes`), for
-trains of :data:`brakewave.physics.motion.PASSES_FROM` vehicles or more; :func:`run`
-chooses. A train's first run of each kind compiles its copy (about 20 s each).
+The driver exists in three compiled copies of one source (:func:`driver` chooses):
+:func:`integrate`, whose trial steps evaluate the right-hand side in one pass along the
+train; :func:`integrate_long`, whose trial steps evaluate it in SIMD passes
+(:func:`brakewave.physics.motion.rhs_passes`), for trains of
+:data:`brakewave.physics.motion.PASSES_FROM` vehicles or more; and :func:`integrate_seed`,
+with the single pass compiled without the equipment beyond the seed model, for shorter
+trains that have none. A machine's first run of each kind compiles its copy (about 20 s).
 """
 
 from __future__ import annotations

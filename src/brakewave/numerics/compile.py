@@ -55,8 +55,10 @@ keeps the loop calling it from being vectorised, so the coupling pass reads its 
 the loop itself and is a function of its own; and a block that uses arrays under a branch
 decided at run time (the choice between the two right-hand sides, or a call inlined into a
 branch) makes numba count the arrays' references on every evaluation, which doubled a
-10-vehicle train's right-hand side. Hence two copies of the driver, each compiled with the
-other branch pruned (a module constant), rather than a choice inside it.
+10-vehicle train's right-hand side. Hence copies of the driver, each compiled with the other
+branch pruned (a module constant, :func:`specialised`), rather than a choice inside it; a
+third copy, compiled without the equipment beyond the seed model, runs the trains that have
+none, such as the founding case (0.92 of its time).
 """
 
 from __future__ import annotations
