@@ -15,7 +15,10 @@ It measures, after a warm-up (numba compiles once and caches on disk):
 (d) accepted and rejected steps of every run;
 (e) what the brake equipment beyond the seed model costs: the founding case with the shipped
     kernel against a copy of the package compiled with ``brakewave.physics.motion.EQUIPMENT =
-    False`` (the seed model's kernel), and the 10-coach WSP cases with random adhesion
+    False`` (the seed model's kernel; the shipped engine runs the founding case, which has no
+    such equipment, on a driver compiled without it too, so the founding case is also timed on
+    the driver with all of it compiled in, ``brakewave.engines.fast.integrate``, what a
+    train with any equipment takes), and the 10-coach WSP cases with random adhesion
     ``coaches-10x30t-wsp`` (dump-and-reapply cycles; adhesion random in time, with a leafy
     stretch), ``coaches-10x30t-wsp-track`` (along the track) and ``coaches-10x30t-wsp-lag``
     (the first with the lagged WSP) against the founding case; each in fresh processes
@@ -188,7 +191,8 @@ def seed_model_copy(directory: Path) -> Path:
 
 def equipment_cost(repeats: int, rounds: int) -> dict:
     """(e): the founding case with and without the equipment compiled in, and the WSP cases."""
-    shipped_cases = [FOUNDING_CASE, *WSP_CASES]
+    full = f"{FOUNDING_CASE}@full"  # on the driver with all the equipment compiled in
+    shipped_cases = [FOUNDING_CASE, full, *WSP_CASES]
     times = {case: [] for case in shipped_cases} | {"seed": []}
     with tempfile.TemporaryDirectory(prefix="brakewave-seed-kernel-") as tmp:
         seed_source = seed_model_copy(Path(tmp))
@@ -217,6 +221,9 @@ def equipment_cost(repeats: int, rounds: int) -> dict:
         "seed_model_min_s": fastest["seed"],
         "unused_equipment_cost_median": median[FOUNDING_CASE] / median["seed"] - 1.0,
         "unused_equipment_cost_min": fastest[FOUNDING_CASE] / fastest["seed"] - 1.0,
+        "full_driver_median_s": median[full],
+        "full_driver_min_s": fastest[full],
+        "equipment_compiled_in_cost_median": median[full] / median["seed"] - 1.0,
         "simulated_time_s": shipped[FOUNDING_CASE]["simulated_time_s"],
         "steps": shipped[FOUNDING_CASE]["steps"],
         "wsp": {
@@ -320,6 +327,12 @@ def print_report(report: dict) -> None:
         f"(fastest {1e3 * e['shipped_min_s']:.2f}); unused equipment costs "
         f"{100 * e['unused_equipment_cost_median']:+.1f} % "
         f"({100 * e['unused_equipment_cost_min']:+.1f} % fastest)"
+    )
+    print(
+        f"    {e['case']}, shipped, on the driver with all the equipment compiled in (which a "
+        f"train with any takes): {1e3 * e['full_driver_median_s']:.2f} ms median "
+        f"(fastest {1e3 * e['full_driver_min_s']:.2f}), "
+        f"{100 * e['equipment_compiled_in_cost_median']:+.1f} %"
     )
     for case, w in e["wsp"].items():
         print(

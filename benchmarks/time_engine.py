@@ -5,7 +5,9 @@ the package (the shipped kernel against the seed model's)::
 
     python benchmarks/time_engine.py SOURCE CASE [CASE ...] [--repeats N]
 
-``SOURCE`` is the directory that holds the ``brakewave`` package. After a warm-up run (numba
+``SOURCE`` is the directory that holds the ``brakewave`` package. A case written ``NAME@full``
+is run on the driver compiled with all the equipment (``brakewave.engines.fast.integrate``)
+even if it has none (then the engine would take ``integrate_seed``). After a warm-up run (numba
 loads or compiles its cache) each case is run ``N`` times; one JSON line per case gives the
 wall times of ``brakewave.engines.fast.run`` on the assembled problem, the steps and the
 simulated time.
@@ -35,12 +37,14 @@ def main() -> None:
     if not Path(bw.__file__).resolve().is_relative_to(source):
         raise SystemExit(f"brakewave was imported from {bw.__file__}, not from {source}")
     for case in args.cases:
-        problem = assemble(bw.load_scenario(case))
-        raw = fast.run(problem)  # warm-up
+        name, _, variant = case.partition("@")
+        problem = assemble(bw.load_scenario(name))
+        driver = fast.integrate if variant == "full" else None
+        raw = fast.run(problem, driver=driver)  # warm-up
         times = []
         for _ in range(args.repeats):
             start = time.perf_counter()
-            fast.run(problem)
+            fast.run(problem, driver=driver)
             times.append(time.perf_counter() - start)
         record = {
             "case": case,

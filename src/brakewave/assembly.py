@@ -105,11 +105,16 @@ class Problem:
         )
 
     @functools.cached_property
+    def equipped(self) -> np.ndarray:
+        """Indices of the vehicles with brake equipment beyond the seed model
+        (:func:`brakewave.physics.motion.equipped_vehicles`)."""
+        return pm.equipped_vehicles(self.veh, self.y0.size > pm.state_size(self.n))
+
+    @property
     def plain(self) -> bool:
-        """Whether no vehicle has brake equipment beyond the seed model
-        (:func:`brakewave.physics.motion.equipped_vehicles`): the fast engine then integrates
-        with the right-hand side compiled without it."""
-        return pm.equipped_vehicles(self.veh, self.y0.size > pm.state_size(self.n)).size == 0
+        """Whether no vehicle has brake equipment beyond the seed model: the fast engine then
+        integrates with the right-hand side compiled without it."""
+        return self.equipped.size == 0
 
     @functools.cached_property
     def passes_tables(self) -> tuple:
@@ -117,15 +122,8 @@ class Problem:
         (:func:`brakewave.physics.motion.rhs_passes`), worked out once per problem:
         ``(vt, ct, equipped)``, the vehicles' hot columns and the couplings' parameters
         transposed (:func:`brakewave.physics.motion.vehicle_table`,
-        :func:`brakewave.physics.coupling.coupling_table`), and the vehicles with brake
-        equipment beyond the seed model (:func:`brakewave.physics.motion.equipped_vehicles`).
-        """
-        wsp = self.y0.size > pm.state_size(self.n)
-        return (
-            pm.vehicle_table(self.veh),
-            pc.coupling_table(self.cpl),
-            pm.equipped_vehicles(self.veh, wsp),
-        )
+        :func:`brakewave.physics.coupling.coupling_table`), and :attr:`equipped`."""
+        return (pm.vehicle_table(self.veh), pc.coupling_table(self.cpl), self.equipped)
 
     @property
     def inertia(self) -> FloatArray:

@@ -201,10 +201,10 @@ def _say_if_compiling(engine: str, scenario: Any) -> None:
     kernels = [evaluate_samples]
     if engine == "fast":
         from brakewave.assembly import assemble
-        from brakewave.engines.fast import driver
+        from brakewave.engines.fast import driver_for
 
         with contextlib.suppress(ScenarioError):  # (the run itself reports it)
-            kernels.append(driver(assemble(scenario)))
+            kernels.append(driver_for(assemble(scenario)))
     else:  # the reference engine calls the right-hand side and the forces from Python
         from brakewave.physics.motion import evaluate_forces, train_rhs
 

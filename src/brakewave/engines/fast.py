@@ -23,7 +23,7 @@ It ends when every vehicle is stuck and the command changes no brake force any m
 Compiled functions are cached on disk (:func:`brakewave.numerics.compile.kernel`), so only
 the first run of a version on a machine pays for compilation.
 
-The driver exists in three compiled copies of one source (:func:`driver` chooses):
+The driver exists in three compiled copies of one source (:func:`driver_for` chooses):
 :func:`integrate`, whose trial steps evaluate the right-hand side in one pass along the
 train; :func:`integrate_long`, whose trial steps evaluate it in SIMD passes
 (:func:`brakewave.physics.motion.rhs_passes`), for trains of
@@ -607,7 +607,7 @@ _NO_TABLES = (np.zeros((1, 1)), np.zeros((1, 1)), np.zeros(0, np.int64))
 which does not read them (the tables are worked out for long trains only)."""
 
 
-def driver(problem):
+def driver_for(problem):
     """The compiled copy of the driver that integrates ``problem``: :func:`integrate_long` for
     a train of :data:`brakewave.physics.motion.PASSES_FROM` vehicles or more,
     :func:`integrate_seed` for a shorter one without equipment beyond the seed model
@@ -617,15 +617,18 @@ def driver(problem):
     return integrate_seed if problem.plain else integrate
 
 
-def run(problem, capacity: int | None = None) -> RawSolution:
+def run(problem, capacity: int | None = None, driver=None) -> RawSolution:
     """Integrate an assembled :class:`~brakewave.assembly.Problem` with the fast engine.
-    ``capacity``: output rows to reserve (default :func:`sample_capacity`)."""
+    ``capacity``: output rows to reserve (default :func:`sample_capacity`); ``driver``: the
+    compiled copy of the driver (default :func:`driver_for`; a shorter train may take
+    :func:`integrate` in place of :func:`integrate_seed`, as the benchmark does to time the
+    equipment compiled in)."""
     p = problem
     if capacity is None:
         capacity = sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size)
     tables = p.passes_tables if p.n >= PASSES_FROM else _NO_TABLES  # (unread by the others)
     (t, y, stuck, direction, n_out, peaks, stop_time, status, accepted, rejected, nfev, t_last,
-     failure_component) = driver(p)(
+     failure_component) = (driver or driver_for(p))(
         p.y0, p.t0, p.t_end, p.n, *p.model, *tables, p.atol, p.rtol, p.output_step,
         p.max_steps, p.corners, p.hold_until, capacity
     )  # fmt: skip

@@ -192,12 +192,15 @@ def _sum(values, count):
 
 
 @kernel(inline="always")
-def _rhs_passes(
-    t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, profile_x, profile_g, adh, vt, ct,
-    equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out, used_out,
+def rhs_passes(
+    t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh, vt,
+    ct, equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out, used_out,
     available_out, work,
 ):  # fmt: skip
-    """:func:`rhs_kernel` for long trains, in passes along the train, each a loop simple
+    """:func:`rhs_kernel` for trains of :data:`PASSES_FROM` vehicles or more, with the same
+    arguments (``cpl`` unread) and ``vt``, ``ct``, ``equipped``
+    (:attr:`brakewave.assembly.Problem.passes_tables`) and ``work`` (:func:`passes_work`),
+    in passes along the train, each a loop simple
     enough for LLVM to run it four vehicles or couplings at a time in SIMD instructions: the
     couplings (:func:`brakewave.physics.coupling.coupling_pass`, branch-free, from the
     coupling table ``ct``), the seed model's disc brakes, and the equations of motion, which
@@ -306,8 +309,8 @@ def _rhs_passes(
 
 @kernel(inline="always")
 def _lagged_wsp(y, n, wsp, veh, available_out, dydt, stage):
-    """The rates of the lagged WSP limits, dL/dt = (η A − L)/τ (cycles: _equipped_brake), as
-    :func:`rhs_kernel` has them inline (called there, 1 % slower on the founding case)."""
+    """The rates of the lagged WSP limits, dL/dt = (η A − L)/τ (cycles: the WSP valve's
+    rates, written with the brake force)."""
     if EQUIPMENT and wsp:
         for i in range(n):
             if veh[i, V_WSP_UTIL] > 0.0 and veh[i, V_WSP_CYCLE] > 0.0:
@@ -363,7 +366,8 @@ def rhs_kernel(
     buffers) as tuples. The arrays are passed one by one on the integrator's hot path because
     numba's code is about 10 % faster that way. In the fast engine, trains of
     :data:`PASSES_FROM` vehicles or more take :func:`rhs_passes` instead (the same laws in
-    SIMD passes; the two agree to rounding, tests/unit/physics/test_passes.py).
+    SIMD passes; the two agree to rounding, tests/unit/physics/test_passes.py), and shorter
+    trains without equipment beyond the seed model :func:`rhs_kernel_seed`.
     """
     dydt[stage, 0] = y[n]
     coupling_power = 0.0
@@ -492,32 +496,7 @@ def rhs_kernel(
     dydt[stage, 4 * n - 1] = resistance_power
     dydt[stage, 4 * n] = gravity_power
     dydt[stage, 4 * n + 1] = coupling_power
-    if EQUIPMENT and wsp:  # lagged WSP limits, dL/dt = (η A − L)/τ (cycles: above)
-        for i in range(n):
-            if veh[i, V_WSP_UTIL] > 0.0 and veh[i, V_WSP_CYCLE] > 0.0:
-                continue
-            rate = 0.0
-            if veh[i, V_WSP_UTIL] > 0.0:
-                usable = veh[i, V_WSP_UTIL] * available_out[i] * veh[i, V_MASS] * GRAVITY
-                rate = (usable - y[4 * n + 2 + i]) / veh[i, V_WSP_TAU]
-            dydt[stage, 4 * n + 2 + i] = rate
-            dydt[stage, 5 * n + 2 + i] = 0.0
-
-
-@kernel(inline="always")
-def rhs_passes(
-    t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, cpl, profile_x, profile_g, adh, vt,
-    ct, equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out, used_out,
-    available_out, work,
-):  # fmt: skip
-    """:func:`rhs_kernel` in SIMD passes (:func:`_rhs_passes`), for trains of
-    :data:`PASSES_FROM` vehicles or more; the same arguments and ``vt``, ``ct``, ``equipped``
-    (:attr:`brakewave.assembly.Problem.passes_tables`) and ``work`` (:func:`passes_work`)."""
-    _rhs_passes(
-        t, y, n, stuck, direction, veh, fill_t, fill_f, fill_n, profile_x, profile_g, adh,
-        vt, ct, equipped, dydt, stage, coupling_out, brake_out, pressure_out, gravity_out,
-        used_out, available_out, work
-    )  # fmt: skip
+    _lagged_wsp(y, n, wsp, veh, available_out, dydt, stage)
 
 
 @kernel(inline="always")

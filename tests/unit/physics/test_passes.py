@@ -143,18 +143,15 @@ def test_a_train_without_equipment_runs_the_seed_models_kernel_to_the_same_resul
     same steps, states and peaks bit for bit. Trains with any equipment, and long trains,
     take the other drivers."""
     p = assemble(bw.load_scenario("coaches-10x30t"))
-    assert p.plain and fast.driver(p) is fast.integrate_seed
-    args = (
-        p.y0, p.t0, p.t_end, p.n, *p.model, *fast._NO_TABLES, p.atol, p.rtol, p.output_step,
-        p.max_steps, p.corners, p.hold_until,
-        fast.sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size),
+    assert p.plain and fast.driver_for(p) is fast.integrate_seed
+    seed, full = fast.run(p), fast.run(p, driver=fast.integrate)
+    assert (seed.accepted_steps, seed.rejected_steps, seed.rhs_evaluations) == (
+        full.accepted_steps, full.rejected_steps, full.rhs_evaluations
     )  # fmt: skip
-    seed, full = fast.integrate_seed(*args), fast.integrate(*args)
-    rows = seed[4]
-    assert rows == full[4] and seed[8:11] == full[8:11]  # samples, accepted, rejected, nfev
-    assert np.array_equal(seed[1][:rows], full[1][:rows])
-    assert np.array_equal(seed[5], full[5])  # the peaks
+    assert np.array_equal(seed.t, full.t) and np.array_equal(seed.y, full.y)
+    assert np.array_equal(seed.max_compression, full.max_compression)
+    assert np.array_equal(seed.max_tension, full.max_tension)
     for case in ("coaches-10x30t-wsp", "coaches-10x40t-block-R", "coaches-10x30t-mg"):
         equipped = assemble(bw.load_scenario(case))
-        assert not equipped.plain and fast.driver(equipped) is fast.integrate
-    assert fast.driver(assemble(_long("coaches-10x30t"))) is fast.integrate_long
+        assert not equipped.plain and fast.driver_for(equipped) is fast.integrate
+    assert fast.driver_for(assemble(_long("coaches-10x30t"))) is fast.integrate_long
