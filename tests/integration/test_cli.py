@@ -509,12 +509,15 @@ def test_a_brake_that_needs_more_adhesion_than_a_wet_rail_is_pointed_out(runner)
 
 def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
     """A machine's first run was silent for up to a minute while numba compiled; it now says
-    so, once, when the disk cache holds no kernels for the current sources."""
+    so, once, when the disk cache holds no kernels for the current sources. (A first run
+    comes before the check, so that the test does not depend on the tests before it having
+    compiled the kernels.)"""
     from brakewave import cli
     from brakewave.numerics import compile as compiling
     from brakewave.physics.motion import evaluate_samples
 
-    assert compiling.is_cached(evaluate_samples) is True  # compiled (and cached) by now
+    assert runner.invoke(app, ["run", "-o", "first"]).exit_code == 0  # compiles what is missing
+    assert compiling.is_cached(evaluate_samples) is True
     monkeypatch.setattr(cli, "_said_compiling", False)
     outcome = runner.invoke(app, ["run", "-o", "warm"])
     assert outcome.exit_code == 0 and "compiling" not in outcome.stderr
