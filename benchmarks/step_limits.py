@@ -35,11 +35,11 @@ sys.path.insert(0, str(HERE))
 
 import numpy as np  # noqa: E402
 import scipy.integrate._ivp.rk as scipy_rk  # noqa: E402
+from run_benchmarks import long_train  # noqa: E402
 
 import brakewave as bw  # noqa: E402
 from brakewave.assembly import assemble  # noqa: E402
 from brakewave.engines import reference  # noqa: E402
-from run_benchmarks import long_train  # noqa: E402
 
 GROUPS = (
     "front position",
