@@ -36,6 +36,26 @@ def test_the_fluctuation_is_an_ornstein_uhlenbeck_process():
     assert_allclose(corr, np.exp(-1.0), atol=0.03)
 
 
+def test_the_fluctuation_table_is_the_seeded_recursion_bit_for_bit():
+    """Each vehicle's stream is x_0 = σ·w_0, x_k = a·x_(k−1) + σ·√(1 − a²)·w_k with
+    a = e^(−Δ/τ_c) and w the standard normals of ``default_rng([seed, i])``, on a floor of
+    0.05 (the table is 1 + x), written here in Python; the package computes it in a compiled
+    loop, which must give the same numbers bit for bit (the seeded results depend on them)."""
+    n, seed, scatter, correlation, extent = 3, 11, 0.15, 1.0, 30.0
+    step, table = fluctuation_table(n, seed, scatter, correlation, extent)
+    assert step == correlation / 4 and table.shape == (n, 122)
+    decay = np.exp(-step / correlation)
+    kick = scatter * np.sqrt(1.0 - decay**2)
+    for i in range(n):
+        noise = np.random.default_rng([seed, i]).standard_normal(table.shape[1])
+        x, expected = scatter * noise[0], []
+        for k in range(table.shape[1]):
+            if k:
+                x = decay * x + kick * noise[k]
+            expected.append(max(1.0 + x, 0.05))
+        assert np.array_equal(table[i], expected)
+
+
 def test_same_seed_same_numbers_other_seed_other_fluctuations(wsp_scenario, wsp_run):
     again = bw.simulate(wsp_scenario)
     assert np.array_equal(again.brake_force, wsp_run.brake_force)  # bit for bit

@@ -84,10 +84,13 @@ def kernel(func: Callable[..., Any] | None = None, /, **options: Any) -> Any:
     NumPy's error model (division by zero gives inf, not an exception) and :data:`FASTMATH`;
     ``options`` go to ``njit`` as well (``@kernel(inline="always")``). The cache is keyed on
     :func:`source_fingerprint` of the kernel's file besides numba's own key (module docstring).
+    ``@kernel(fastmath=False)`` compiles the arithmetic exactly as written (no fused
+    multiply–adds), for a loop that must give what the same loop in Python gives.
     """
     if func is None:
         return functools.partial(kernel, **options)
-    dispatcher = numba.njit(cache=True, error_model="numpy", fastmath=FASTMATH, **options)(func)
+    settings = {"cache": True, "error_model": "numpy", "fastmath": FASTMATH, **options}
+    dispatcher = numba.njit(**settings)(func)
     _key_cache_on_sources(dispatcher, Path(func.__code__.co_filename))
     return dispatcher
 
