@@ -81,7 +81,9 @@ class BrakeCommand(Component):
     valve's vehicle when it is the first or the last vehicle, otherwise at its centre).
 
     ``transmission = "ep"`` (electro-pneumatic brake) commands every distributor at once,
-    ``ep_delay`` after the command, instead of by the pneumatic wave (physics.md §1.7).
+    ``ep_delay`` after the command, instead of by the pneumatic wave; each distributor then
+    responds after its own ``sensitivity_delay``, as to the wave (physics.md §1.7: 0.1–0.5 s
+    in all; 0.4 s with the defaults).
 
     ``kind = "schedule"`` runs the ``schedule`` of steps instead (emergency, service
     application, graduated application, graduated or full release, at any times); service and
@@ -121,8 +123,9 @@ class BrakeCommand(Component):
         0.2,
         ge=0.0,
         le=5.0,
-        description="Electrical and valve delay of the EP command [s]; 0.2 s, a choice within "
-        "0.1–0.5 s (physics.md §1.7).",
+        description="Electrical and EP-valve delay of the command [s], before each "
+        "distributor's sensitivity_delay; 0.2 s, a choice: with the distributor's 0.2 s, "
+        "0.4 s in all, within the 0.1–0.5 s of physics.md §1.7.",
     )
 
     @model_validator(mode="after")

@@ -169,7 +169,9 @@ def test_start_times_follow_the_wave(make_scenario, position):
 
 
 def test_ep_command_reaches_every_distributor_at_once(make_scenario):
-    """EP transmission: no wave; every distributor starts ep_delay after the command."""
+    """EP transmission: no wave; the command reaches every distributor ep_delay after it,
+    and each cylinder starts after the distributor's own sensitivity delay on top (the EP
+    valves act on the pipe at each vehicle; docs/brake-equipment.md)."""
     from brakewave.assembly import wave_arrival_times
     from brakewave.scenario import BrakeCommand
 
@@ -178,6 +180,9 @@ def test_ep_command_reaches_every_distributor_at_once(make_scenario):
         update={"brake_command": BrakeCommand(time=1.5, transmission="ep", ep_delay=0.3)}
     )
     assert np.array_equal(wave_arrival_times(ep), np.full(5, 1.8))
+    sensitivity = scenario.train.vehicles[0].distributor.sensitivity_delay
+    assert sensitivity == 0.2
+    assert_allclose(assemble(ep).veh[:, pm.V_START], 1.8 + sensitivity, rtol=1e-15)
     pneumatic = wave_arrival_times(scenario)
     assert np.all(np.diff(pneumatic) > 0)  # the wave, front to rear
 
