@@ -146,7 +146,12 @@ def _follow(t, p, goal, floor, rates: Rates, until: float) -> list[tuple]:
         if math.isinf(dt):
             break  # resting on a constant goal
         t = t + dt
-        tracking = dt == catch or (on_goal and rate == g_slope)
+        # along the goal while on it and moving with it; a goal that does not move (as
+        # before the onset, where it is the floor) leaves p where it is: taking the goal's
+        # value at the interval's end instead drew a line from the floor up to the onset
+        # (2026-12-18: a 1 bar drop at 0.02 bar/s braked from the first second, 15 s before
+        # the pipe had dropped the minimum reduction)
+        tracking = dt == catch or (on_goal and rate == g_slope and g_slope > 0.0)
         p = _goal_at(goal, floor, t) if tracking else p + rate * dt
         p = cap if p >= cap - 1e-9 * cap else p  # reached (up to rounding)
         points.append((t, p))

@@ -183,6 +183,24 @@ def test_a_gradual_application_follows_the_brake_pipe():
     assert _at(released, 120.0) == 0.0
 
 
+def test_nothing_brakes_before_a_gradual_drop_reaches_the_minimum_reduction():
+    """A drop of 1.0 bar at 0.02 bar/s, received at 0.2 s: the pipe passes the 0.3 bar
+    minimum reduction 15 s later. Until then the cylinder stays empty; it then fills at the
+    diagram's rates (first phase, then the rise) to the line 2.53·ΔBP(t) and follows it. (The
+    path used to rise in a straight line from 0 at 0.2 s to the line's 0.76 bar at 15.2 s.)"""
+    k = P_MAX / 1.5e5
+    rate, arrival = 2e3, 0.2
+    onset = arrival + 0.3e5 / rate
+    line = Target(arrival, k * 1e5, lowers=False, ramp=k * rate, start=0.0, onset=onset)
+    path = pressure_path([line], RATES)
+    for t in (0.5, 5.0, 15.0, onset - 1e-9):
+        assert _at(path, t) == 0.0
+    assert_allclose(_at(path, onset + 0.25), 0.5 * RATES.first_phase_level, rtol=1e-12)
+    for t in (30.0, 45.0):
+        assert_allclose(_at(path, t), k * rate * (t - arrival), rtol=1e-12)  # on the line
+    assert_allclose(_at(path, 60.0), k * 1e5, rtol=1e-12)  # capped at the 1 bar level
+
+
 def test_a_fast_drop_fills_at_the_diagram_rates():
     """A drop faster than the cylinder can follow gives the filling diagram itself."""
     k = P_MAX / 1.5e5
