@@ -548,8 +548,8 @@ def implausible_values(scenario: Scenario) -> list[str]:
     """Values no train has, which a number written without its unit gives (it is read in SI
     units: 60 is 60 kg, 3.8 is 3.8 Pa, 100 is 100 m/s), in words: vehicles lighter than
     :data:`LIGHTEST_VEHICLE`, and a tare or a load lighter than it (of a vehicle with a
-    load) or a load control's masses lighter than it, maximum cylinder pressures below
-    :data:`WEAKEST_CYLINDER`, an
+    load) or a load control's masses lighter than it, maximum cylinder pressures (and the
+    empty stage's, under a load control) below :data:`WEAKEST_CYLINDER`, an
     initial speed above :data:`FASTEST_TRAIN`, and service steps whose reduction is below the
     distributors' ``minimum_reduction`` (they apply no brake at all)."""
     notes = []
@@ -579,15 +579,24 @@ def implausible_values(scenario: Scenario) -> list[str]:
         always = ", so its load control always sees a loaded vehicle"
         notes += _light_masses(f"the distributor's {name}", masses, always)
     braked = [(k, v) for k, v in enumerate(vehicles, start=1) if v.brake is not None]
-    weak = [k for k, v in braked if v.distributor.max_pressure < WEAKEST_CYLINDER]
-    if weak:
-        pressure = min(vehicles[k - 1].distributor.max_pressure for k in weak)
-        many = len(weak) > 1
-        notes.append(
-            f"the maximum cylinder pressure of vehicle{'s' if many else ''} {ranges(weak)} is "
-            f"{'as low as ' if many else ''}{pressure:g} Pa ({pressure / 1e5:.3g} bar; 3.8 bar is "
-            f'usual): a pressure written without a unit is read in Pa (write "{pressure:g} bar")'
-        )
+    for key, what in (
+        ("max_pressure", "the maximum cylinder pressure"),
+        ("max_pressure_empty", "the empty stage's maximum cylinder pressure (max_pressure_empty)"),
+    ):
+        weak = [
+            (k, getattr(v.distributor, key))
+            for k, v in braked
+            if getattr(v.distributor, key) < WEAKEST_CYLINDER
+            and (key == "max_pressure" or v.distributor.load_control != "none")
+        ]
+        if weak:
+            pressure, many = min(p for _, p in weak), len(weak) > 1
+            notes.append(
+                f"{what} of vehicle{'s' if many else ''} {ranges([k for k, _ in weak])} is "
+                f"{'as low as ' if many else ''}{pressure:g} Pa ({pressure / 1e5:.3g} bar; 3.8 "
+                f"bar is usual{', 2.2 bar empty' if key != 'max_pressure' else ''}): a "
+                f'pressure written without a unit is read in Pa (write "{pressure:g} bar")'
+            )
     if scenario.initial_speed > FASTEST_TRAIN:
         speed = scenario.initial_speed
         notes.append(

@@ -339,6 +339,25 @@ def test_values_a_forgotten_unit_gives_are_pointed_out():
         assert implausible_values(bw.load_scenario(case)) == [], case
 
 
+def test_an_empty_stage_pressure_without_its_unit_is_pointed_out():
+    """`max_pressure_empty = 2.2` (meant as bar) gave the empty wagons a brake of 2.2 Pa, and
+    a run of 600 s that braked nothing, with no note saying why (the note looked at
+    max_pressure only)."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.results import implausible_values
+
+    text = (
+        'name = "bare"\ninitial_speed = "80 km/h"\n[vehicles.w]\nextends = "wagon-4axle-block"\n'
+        "[vehicles.w.distributor]\nmax_pressure_empty = 2.2\n"
+        '[[train]]\nvehicle = "w"\ncount = 3\nload = "0 t"\n'
+    )
+    assert implausible_values(parse_scenario(text, file="bare.toml")) == [
+        "the empty stage's maximum cylinder pressure (max_pressure_empty) of vehicles 1–3 is "
+        "as low as 2.2 Pa (2.2e-05 bar; 3.8 bar is usual, 2.2 bar empty): a pressure written "
+        'without a unit is read in Pa (write "2.2 bar")'
+    ]
+
+
 def test_a_tare_load_or_changeover_mass_without_its_unit_is_pointed_out():
     """`mass = 24` with `load = "56 t"` made a 56.024 t wagon braking 19 % short without a
     note (the total passed the 1 t check), `load = 56` an empty wagon, and
