@@ -441,8 +441,8 @@ def run(
         payloads |= report_payload(render_run_report(result))
     stdout.print(_summary_table(result))
     _print_written(_write(directory, payloads), directory)
+    _note_run(result)  # before the not-stopped note, which points to "the notes above"
     _note_not_stopped(result)
-    _note_run(result)
     _warn_stale(directory, payloads)
 
 
@@ -687,8 +687,8 @@ def compare(
     stdout.print(_peaks_table(results, labels))
     _print_written(_write(output, payloads), output)
     for result in results:
-        _note_not_stopped(result)
         _note_run(result)
+        _note_not_stopped(result)
 
 
 @app.command()
