@@ -183,35 +183,18 @@ def _load(name_or_path: str) -> Any:
         raise UserError(f"{name_or_path}: {error.strerror or error}") from error
 
 
-_COMPILING = (
-    "compiling brakewave's kernels: the first run on a machine (or after an upgrade) takes "
-    "20–60 s; later runs load them from the disk cache"
-)
-_said_compiling = False
-
-
 def _say_if_compiling(engine: str, scenario: Any) -> None:
     """Say once on stderr that the kernels are being compiled when numba's disk cache holds
-    none for this engine and train (a first run is otherwise silent for up to a minute)."""
-    global _said_compiling
+    none for this engine and train (:func:`brakewave.numerics.compile.announce_compiling`;
+    a first run is otherwise silent for up to a minute)."""
+    from brakewave.assembly import assemble
     from brakewave.errors import ScenarioError
-    from brakewave.numerics.compile import is_cached
-    from brakewave.physics.motion import evaluate_samples
+    from brakewave.numerics.compile import announce_compiling
+    from brakewave.simulation import kernels_for
 
-    kernels = [evaluate_samples]
-    if engine == "fast":
-        from brakewave.assembly import assemble
-        from brakewave.engines.fast import driver_for
-
-        with contextlib.suppress(ScenarioError):  # (the run itself reports it)
-            kernels.append(driver_for(assemble(scenario)))
-    else:  # the reference engine calls the right-hand side and the forces from Python
-        from brakewave.physics.motion import evaluate_forces, train_rhs
-
-        kernels += [train_rhs, evaluate_forces]
-    if not _said_compiling and any(is_cached(k) is False for k in kernels):
-        stderr.print(_COMPILING, markup=False)
-        _said_compiling = True
+    with contextlib.suppress(ScenarioError):  # (the run itself reports it)
+        kernels = kernels_for(engine, assemble(scenario))
+        announce_compiling(kernels, lambda text: stderr.print(text, markup=False))
 
 
 def _simulate(scenario: Any, engine: Engine | None, tolerance: float | None) -> Any:

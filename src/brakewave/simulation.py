@@ -3,6 +3,7 @@ function; the physics lives in :mod:`brakewave.physics`, the numerics in the eng
 
 from __future__ import annotations
 
+import logging
 import time as _time
 from numbers import Real
 from os import PathLike
@@ -15,11 +16,14 @@ from brakewave.engines.common import STATUS
 from brakewave.errors import IntegrationError, ScenarioError
 from brakewave.io import load_scenario
 from brakewave.metrics import compute_metrics
+from brakewave.numerics.compile import announce_compiling
 from brakewave.physics.motion import evaluate_samples, vehicle_positions
 from brakewave.results import Result, SolverStats, provenance
 from brakewave.scenario import Scenario
 
-__all__ = ["integrate", "simulate"]
+__all__ = ["integrate", "kernels_for", "simulate"]
+
+_log = logging.getLogger("brakewave")
 
 
 def simulate(
@@ -82,11 +86,25 @@ def simulate(
             solver["tolerance"] = float(tolerance)
         scenario = scenario.model_copy(update={"solver": scenario.solver.model_copy(update=solver)})
     problem = assemble(scenario, tolerance)
+    announce_compiling(kernels_for(name, problem), _log.warning)
     start = _time.perf_counter()
     problem, raw = integrate(run, problem)
     wall = _time.perf_counter() - start
     _check(raw, problem)
     return _build_result(scenario, problem, raw, name, wall)
+
+
+def kernels_for(engine: str, problem: Problem) -> list:
+    """The compiled kernels a run of ``problem`` on ``engine`` calls first: the driver the fast
+    engine takes for it (:func:`brakewave.engines.fast.driver_for`), or the right-hand side
+    and forces the reference engine calls from Python, and the output samples' kernel."""
+    from brakewave.physics.motion import evaluate_forces, train_rhs
+
+    if engine == "fast":
+        from brakewave.engines.fast import driver_for
+
+        return [evaluate_samples, driver_for(problem)]
+    return [evaluate_samples, train_rhs, evaluate_forces]
 
 
 def integrate(run, problem: Problem) -> tuple[Problem, RawSolution]:

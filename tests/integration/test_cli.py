@@ -512,13 +512,12 @@ def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
     so, once, when the disk cache holds no kernels for the current sources. (A first run
     comes before the check, so that the test does not depend on the tests before it having
     compiled the kernels.)"""
-    from brakewave import cli
     from brakewave.numerics import compile as compiling
     from brakewave.physics.motion import evaluate_samples
 
     assert runner.invoke(app, ["run", "-o", "first"]).exit_code == 0  # compiles what is missing
     assert compiling.is_cached(evaluate_samples) is True
-    monkeypatch.setattr(cli, "_said_compiling", False)
+    monkeypatch.setattr(compiling, "_announced", False)
     outcome = runner.invoke(app, ["run", "-o", "warm"])
     assert outcome.exit_code == 0 and "compiling" not in outcome.stderr
     monkeypatch.setattr(compiling, "is_cached", lambda dispatcher: False)
@@ -527,6 +526,27 @@ def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
     assert "compiling brakewave's kernels: the first run on a machine" in " ".join(
         outcome.stderr.split()
     )
+    assert " ".join(outcome.stderr.split()).count("compiling brakewave's kernels") == 1
+
+
+def test_a_first_simulate_from_python_says_it_is_compiling(monkeypatch, caplog) -> None:
+    """From Python a first run sat silent for 15–25 s while numba compiled: simulate() now
+    logs the notice as a warning of the "brakewave" logger (shown on stderr without any
+    logging set up), once per process, and nothing when the kernels are cached."""
+    import logging
+
+    from brakewave.numerics import compile as compiling
+
+    scenario = brakewave.load_scenario("coaches-10x30t")
+    monkeypatch.setattr(compiling, "_announced", False)
+    with caplog.at_level(logging.WARNING, logger="brakewave"):
+        brakewave.simulate(scenario)  # compiled and cached by now
+        assert caplog.records == []
+        monkeypatch.setattr(compiling, "is_cached", lambda dispatcher: False)
+        brakewave.simulate(scenario)
+        brakewave.simulate(scenario, engine="scipy")
+    assert [r.getMessage() for r in caplog.records] == [compiling.COMPILING_NOTICE]
+    assert caplog.records[0].name == "brakewave" and caplog.records[0].levelname == "WARNING"
 
 
 def test_small_mistakes_get_pointed_messages(runner, tmp_path) -> None:

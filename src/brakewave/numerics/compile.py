@@ -123,6 +123,25 @@ def _key_cache_on_sources(dispatcher: Any, source: Path) -> None:
     index._source_stamp = (index._source_stamp, source_fingerprint(source))
 
 
+COMPILING_NOTICE = (
+    "compiling brakewave's kernels: the first run on a machine (or after an upgrade) takes "
+    "20–60 s; later runs load them from the disk cache"
+)
+_announced = False
+
+
+def announce_compiling(kernels: Any, say: Callable[[str], Any]) -> None:
+    """``say(COMPILING_NOTICE)``, once per process, when numba's disk cache holds any of
+    ``kernels`` for the current sources no more (:func:`is_cached` False): a first run is
+    otherwise silent for up to a minute. The command line says it on its standard error,
+    :func:`brakewave.simulate` as a warning of the ``brakewave`` logger; whichever comes
+    first says it."""
+    global _announced
+    if not _announced and any(is_cached(k) is False for k in kernels):
+        say(COMPILING_NOTICE)
+        _announced = True
+
+
 def is_cached(dispatcher: Any) -> bool | None:
     """Whether numba's disk cache holds a compiled ``dispatcher`` for the current sources
     (its index is there and carries this :func:`source_fingerprint`), so that the first call
