@@ -180,8 +180,9 @@ def plot_coupling_forces(
         compression).
     ax : Axes, optional
         Axes to draw on; a new figure when omitted.
-    couplings : int or iterable of int, optional
-        Coupling number(s) to draw, 1 … n−1 from the front [-]; all of them when omitted.
+    couplings : int, iterable of int or "all", optional
+        Coupling number(s) to draw, 1 … n−1 from the front [-]; all of them when omitted or
+        ``"all"``.
     time_range : (float, float), optional
         Draw only the samples from ``t0`` to ``t1`` [s] (the force axis fits them), e.g. the
         onset of braking, ``(0, brakewave.metrics.onset_end(...))``, with the braking phases
@@ -193,11 +194,16 @@ def plot_coupling_forces(
         The axes drawn on, force in [kN] against time [s].
     """
     force = np.asarray(result.coupling_force, dtype=float)
-    if couplings is None:
+    if couplings is None or (isinstance(couplings, str) and couplings == "all"):
         numbers = list(range(1, force.shape[1] + 1))
     else:  # one number or several
         numbers = [couplings] if isinstance(couplings, int | np.integer) else list(couplings)
     for j in numbers:
+        if isinstance(j, bool) or not isinstance(j, int | np.integer):
+            raise ValueError(
+                f"couplings: {couplings!r} is not a coupling number or a list of them; valid: "
+                f'integers 1 … {force.shape[1]} from the front, or "all" (the default)'
+            )
         if not 1 <= j <= force.shape[1]:
             raise ValueError(f"coupling {j} is outside the train (1 … {force.shape[1]})")
     time = np.asarray(result.time, dtype=float)

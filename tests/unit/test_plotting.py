@@ -70,6 +70,20 @@ def test_coupling_outside_train_rejected() -> None:
         plotting.plot_coupling_forces(FakeResult(), couplings=[4])
 
 
+def test_all_couplings_by_name_and_a_wrong_kind_of_selection() -> None:
+    """couplings="all" raised a bare TypeError (it was read as the letters a, l, l): it now
+    draws every coupling, and a selection that is not coupling numbers gets a ValueError
+    saying what is valid."""
+    from matplotlib.figure import Figure
+
+    every = [line.get_label() for line in plotting.plot_coupling_forces(FakeResult()).lines]
+    ax = plotting.plot_coupling_forces(FakeResult(), ax=Figure().add_subplot(), couplings="all")
+    assert [line.get_label() for line in ax.get_lines()] == every
+    for wrong in ("first", [1.5], [True]):
+        with pytest.raises(ValueError, match=r"not a coupling number .* valid: integers 1 … 3"):
+            plotting.plot_coupling_forces(FakeResult(), couplings=wrong)
+
+
 def test_peak_forces_tension_drawn_below_zero() -> None:
     result = FakeResult()
     ax = plotting.plot_peak_forces(result)
