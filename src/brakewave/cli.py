@@ -347,7 +347,9 @@ def _summary_table(result: Any) -> Table:
 def _at_coupling(s: dict[str, Any], kind: str) -> str:
     """The unit of a peak row and the coupling it occurred in (none in a single vehicle)."""
     coupling = s[f"max_{kind}_coupling"]
-    return "kN (no couplings)" if coupling is None else f"kN (coupling {coupling})"
+    if s[f"max_{kind}"] is None:
+        return "kN (no couplings)"
+    return "kN (no coupling loaded)" if coupling is None else f"kN (coupling {coupling})"
 
 
 def _stroke_rows(s: dict[str, Any]) -> list[tuple[str, str, str]]:

@@ -143,11 +143,10 @@ class Result:
         else:
             parts.append("not stopped")
         if self.n_couplings:
-            jc, jt = int(np.argmax(m.max_compression)), int(np.argmax(m.max_tension))
-            parts.append(
-                f"max compression {m.max_compression[jc] / 1e3:.1f} kN (coupling {jc + 1})"
-            )
-            parts.append(f"max tension {m.max_tension[jt] / 1e3:.1f} kN (coupling {jt + 1})")
+            for side, peaks in (("compression", m.max_compression), ("tension", m.max_tension)):
+                j = int(np.argmax(peaks))
+                where = f"coupling {j + 1}" if peaks[j] > NO_LOAD else "no coupling loaded"
+                parts.append(f"max {side} {peaks[j] / 1e3:.1f} kN ({where})")
         return f"Result({', '.join(parts)})"
 
     @property
@@ -174,7 +173,9 @@ class Result:
         and ``couplings_solid_in_tension`` number the couplings whose buffers or draw gear went
         beyond their stroke (:func:`~brakewave.metrics.solid_couplings`);
         ``max_buffer_stroke_used`` and ``max_draw_gear_stroke_used`` are the largest shares
-        of a stroke any coupling used (:func:`~brakewave.metrics.stroke_used`).
+        of a stroke any coupling used (:func:`~brakewave.metrics.stroke_used`). A peak of at
+        most :data:`NO_LOAD` (1 µN, rounding: an EP train of identical vehicles braking at
+        once) has no coupling or time (None), as in a study's table.
         """
         m = self.metrics
         summary: dict[str, Any] = {
@@ -215,13 +216,15 @@ class Result:
         if self.n_couplings:
             jc = int(np.argmax(m.max_compression))
             jt = int(np.argmax(m.max_tension))
+            compressed = m.max_compression[jc] > NO_LOAD
+            stretched = m.max_tension[jt] > NO_LOAD
             summary |= {
                 "max_compression": float(m.max_compression[jc]),
-                "max_compression_coupling": jc + 1,
-                "max_compression_time": float(m.max_compression_time[jc]),
+                "max_compression_coupling": jc + 1 if compressed else None,
+                "max_compression_time": float(m.max_compression_time[jc]) if compressed else None,
                 "max_tension": float(m.max_tension[jt]),
-                "max_tension_coupling": jt + 1,
-                "max_tension_time": float(m.max_tension_time[jt]),
+                "max_tension_coupling": jt + 1 if stretched else None,
+                "max_tension_time": float(m.max_tension_time[jt]) if stretched else None,
                 "max_buffer_stroke_used": float(np.max(m.buffer_stroke_used)),
                 "max_draw_gear_stroke_used": float(np.max(m.draw_gear_stroke_used)),
             }
@@ -505,6 +508,10 @@ def _front_at(result: Result, when: float) -> float:
     """The front vehicle's position [m] at run time ``when`` (interpolated in the samples)."""
     return float(np.interp(when, result.time, result.position[:, 0]))
 
+
+NO_LOAD = 1e-6
+"""[N] A peak force up to this is rounding, not a load (an EP train of identical vehicles
+braking at once: 3e-15 N); :meth:`Result.summary` gives it no coupling or time."""
 
 LIGHTEST_VEHICLE = 1000.0
 """[kg] A vehicle lighter than this is pointed out: rail vehicles weigh tonnes, and a mass

@@ -136,6 +136,25 @@ def test_provenance_records_the_requested_engine_and_tolerance(make_scenario):
     assert rerun.engine == "scipy" and rerun.tolerance == 1e-5
 
 
+def test_a_train_whose_couplings_carry_nothing_names_no_coupling():
+    """An EP train of identical vehicles braking at once loads no coupling (peaks of 1e-15 N,
+    rounding): summary() named coupling 1 for a compression of 0 N and coupling 8 for a
+    tension of 5e-11 N, and `print(result)` said "(coupling 1)". Now there is no coupling or
+    time, as in a study's table, and the words say so."""
+    from brakewave.cli import _at_coupling
+
+    result = bw.simulate("coaches-10x30t-ep")
+    s = result.summary()
+    assert s["max_compression"] < 1e-6 and s["max_tension"] < 1e-6
+    for side in ("compression", "tension"):
+        assert s[f"max_{side}_coupling"] is None and s[f"max_{side}_time"] is None
+        assert _at_coupling(s, side) == "kN (no coupling loaded)"
+    assert "max compression 0.0 kN (no coupling loaded)" in repr(result)
+    loaded = bw.simulate("coaches-10x30t").summary()
+    assert (loaded["max_compression_coupling"], loaded["max_tension_coupling"]) == (5, 7)
+    assert _at_coupling(loaded, "tension") == "kN (coupling 7)"
+
+
 def test_single_vehicle_summary(single):
     summary = single.summary()
     assert single.n_couplings == 0
