@@ -11,7 +11,6 @@ from brakewave.assembly import Problem
 from brakewave.engines.common import RawSolution
 from brakewave.engines.peaks import raise_peaks
 from brakewave.physics import coupling as pc
-from brakewave.physics import motion as pm
 from brakewave.physics.brakes import brake_onset_times
 from brakewave.physics.coupling import coupling_stored_energy
 from brakewave.physics.motion import vehicle_positions
@@ -220,7 +219,7 @@ def compute_metrics(
         all_forces_equal_time=float(np.max(problem.diagram_end)),
         max_deceleration=np.max(-acceleration * raw.direction, axis=0),
         energy=energy_audit(problem, raw),
-        slide_events=slide_events(adhesion_used, adhesion_available, n, problem, raw),
+        slide_events=slide_events(n, raw),
         max_adhesion_used=(np.zeros(n) if adhesion_used is None else np.max(adhesion_used, axis=0)),
         max_compression_deflection=compressed,
         max_tension_deflection=stretched,
@@ -268,24 +267,13 @@ def stroke_used(
     return shares[0], shares[1]
 
 
-def slide_events(
-    used: np.ndarray | None,
-    available: np.ndarray | None,
-    n: int,
-    problem: Problem,
-    raw: RawSolution,
-) -> np.ndarray:
-    """Number of slides of each vehicle [-]. With a dump-and-reapply WSP, the dumps: the
-    output samples where its valves' mode turns from reapplying to dumping. With a lagged
-    one, the output samples where its friction brake is held at the available adhesion itself
-    (the WSP still adapting to a drop of adhesion), counted as separate events when they are
-    not consecutive. 0 without WSP."""
-    if used is None or available is None:
+def slide_events(n: int, raw: RawSolution) -> np.ndarray:
+    """Number of slides of each vehicle [-], as the engine counted them at every accepted step
+    and event (``raw.slides``, :func:`brakewave.physics.motion.sliding_now`), so the count
+    does not depend on the output step: with a dump-and-reapply WSP, the dumps (its valves'
+    mode turning from reapplying to dumping); with a lagged one, the times its friction
+    brake comes to be held at the available adhesion itself (the WSP still adapting to a
+    drop of adhesion). 0 without WSP."""
+    if raw.slides is None:
         return np.zeros(n, dtype=int)
-    sliding = np.isfinite(available) & (used >= available * (1.0 - 1e-9)) & (used > 0.0)
-    if raw.y.shape[1] > 4 * n + 2:  # the WSP has states
-        cycling = problem.veh[:, pm.V_WSP_CYCLE] > 0.0
-        dumping = raw.y[:, 5 * n + 2 : 6 * n + 2] > 0.0
-        sliding = np.where(cycling, dumping, sliding)
-    starts = sliding & ~np.vstack([np.zeros((1, n), bool), sliding[:-1]])
-    return starts.sum(axis=0)
+    return np.asarray(raw.slides, dtype=int)

@@ -518,9 +518,11 @@ def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
     assert runner.invoke(app, ["run", "-o", "first"]).exit_code == 0  # compiles what is missing
     assert compiling.is_cached(evaluate_samples) is True
     monkeypatch.setattr(compiling, "_announced", False)
+    monkeypatch.setattr(compiling, "_known", set())
     outcome = runner.invoke(app, ["run", "-o", "warm"])
     assert outcome.exit_code == 0 and "compiling" not in outcome.stderr
     monkeypatch.setattr(compiling, "is_cached", lambda dispatcher: False)
+    monkeypatch.setattr(compiling, "_known", set())  # as in a fresh process
     outcome = runner.invoke(app, ["run", "-o", "cold"])
     assert outcome.exit_code == 0
     assert "compiling brakewave's kernels: the first run on a machine" in " ".join(
@@ -532,20 +534,29 @@ def test_a_first_run_says_it_is_compiling(runner, monkeypatch) -> None:
 def test_a_first_simulate_from_python_says_it_is_compiling(monkeypatch, caplog) -> None:
     """From Python a first run sat silent for 15–25 s while numba compiled: simulate() now
     logs the notice as a warning of the "brakewave" logger (shown on stderr without any
-    logging set up), once per process, and nothing when the kernels are cached."""
+    logging set up), once per process, and nothing when the kernels are cached; a kernel
+    once checked is not checked again (a study's runs would read the index files each)."""
     import logging
 
     from brakewave.numerics import compile as compiling
 
     scenario = brakewave.load_scenario("coaches-10x30t")
+    brakewave.simulate(scenario)  # compiles what is missing (and may say so)
     monkeypatch.setattr(compiling, "_announced", False)
+    monkeypatch.setattr(compiling, "_known", set())
     with caplog.at_level(logging.WARNING, logger="brakewave"):
-        brakewave.simulate(scenario)  # compiled and cached by now
+        brakewave.simulate(scenario)  # cached: nothing to say
         assert caplog.records == []
         monkeypatch.setattr(compiling, "is_cached", lambda dispatcher: False)
+        monkeypatch.setattr(compiling, "_known", set())  # as in a fresh process
         brakewave.simulate(scenario)
         brakewave.simulate(scenario, engine="scipy")
     assert [r.getMessage() for r in caplog.records] == [compiling.COMPILING_NOTICE]
+    checked = []
+    monkeypatch.setattr(compiling, "is_cached", lambda dispatcher: checked.append(1) or True)
+    monkeypatch.setattr(compiling, "_announced", False)
+    brakewave.simulate(scenario)
+    assert checked == []
     assert caplog.records[0].name == "brakewave" and caplog.records[0].levelname == "WARNING"
 
 

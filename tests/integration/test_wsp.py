@@ -56,6 +56,20 @@ def test_the_fluctuation_table_is_the_seeded_recursion_bit_for_bit():
         assert np.array_equal(table[i], expected)
 
 
+@pytest.mark.parametrize("case", ["coaches-6x30t-wsp-cycle", "coaches-10x30t-wsp-lag"])
+def test_slides_are_counted_by_the_engine_not_from_the_samples(case):
+    """The slides were counted between output samples: `coaches-10x30t-wsp` gave 410 at an
+    output step of 0.005–0.1 s, 344 at 0.5 s and 78 at 2 s, the lagged case 101, 98 and 89
+    at 0.005, 0.02 and 0.1 s. The engines now count them at every accepted step: the same
+    counts at any output step, and from both engines."""
+    scenario = bw.load_scenario(case)
+    fine = bw.simulate(scenario.updated(solver={"output_step": 0.005})).metrics.slide_events
+    coarse = bw.simulate(scenario.updated(solver={"output_step": 1.0})).metrics.slide_events
+    reference = bw.simulate(scenario, engine="scipy").metrics.slide_events
+    assert fine.sum() > 50 and np.all(fine > 0)
+    assert np.array_equal(coarse, fine) and np.array_equal(reference, fine)
+
+
 def test_same_seed_same_numbers_other_seed_other_fluctuations(wsp_scenario, wsp_run):
     again = bw.simulate(wsp_scenario)
     assert np.array_equal(again.brake_force, wsp_run.brake_force)  # bit for bit

@@ -48,6 +48,10 @@ class RawSolution:
     where a deflection rate reverses inside one (None: not tracked)."""
     max_tension_deflection: np.ndarray | None = None
     """The same in tension [m, magnitude]."""
+    slides: np.ndarray | None = None
+    """Slides of each vehicle with WSP [-] (:func:`brakewave.physics.motion.sliding_now`),
+    counted at every accepted step and event, so not depending on the output step (None: the
+    train has no WSP states)."""
 
 
 def _fast(problem):

@@ -16,7 +16,7 @@ a vehicle with WSP across the edge of a degraded stretch ends just before it
    is held, so standstill is an event, not a smoothed friction law;
 2. samples the dense output at the output times;
 3. updates the coupling-force peaks at the step's end and, where a deflection rate changed sign
-   inside the step, at that instant.
+   inside the step, at that instant, and counts the WSP's slides (:func:`_count_slides`).
 
 It ends when every vehicle is stuck and the command changes no brake force any more
 (``Problem.hold_until``: a later release may free a held train), or at the time limit.
@@ -63,10 +63,12 @@ from brakewave.numerics.dopri import (
 )
 from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import (
+    GRAVITY,
     PASSES_FROM,
     SECTION_WIDTH,
     V_ADH_SECTION,
     V_ADH_SECTIONS,
+    V_MASS,
     V_OFFSET,
     V_WSP_UTIL,
     evaluate_forces,
@@ -76,6 +78,7 @@ from brakewave.physics.motion import (
     rhs_kernel,
     rhs_kernel_seed,
     rhs_passes,
+    sliding_now,
     train_rhs,
     train_rhs_seed,
 )
@@ -259,6 +262,19 @@ def _releasing(n, stuck, out, veh):
 
 
 @kernel
+def _count_slides(n, y, out, veh, sliding, slides):
+    """Count each vehicle's slides at the point (t, y) an accepted step or an event reached,
+    with ``out`` its forces: a slide begins where :func:`sliding_now` turns true. Nothing
+    without WSP states."""
+    if y.shape[0] > 4 * n + 2:
+        for i in range(n):
+            now = sliding_now(i, n, y, out[4][i] / (veh[i, V_MASS] * GRAVITY), out[5][i], veh)
+            if now and not sliding[i]:
+                slides[i] += 1
+            sliding[i] = now
+
+
+@kernel
 def _end_step_peaks(t, n, y, out, peaks):
     for j in range(n - 1):
         record_peak(peaks, j, out[0][j], t)
@@ -412,6 +428,8 @@ def _integrate_source(
             direction[i] = -1.0
     peaks = np.zeros((PEAK_ROWS, max(n - 1, 1)))
     stop_time = np.full(n, np.nan)
+    slides = np.zeros(n, np.int64)
+    sliding = np.zeros(n, np.bool_)
     times = np.empty(capacity)  # uninitialised: only the rows written are touched
     states = np.empty((capacity, m))
     stucks = np.empty((capacity, n), np.int64)
@@ -445,6 +463,7 @@ def _integrate_source(
             fresh = False
         if moved:
             _end_step_peaks(t, n, y, out, peaks)
+            _count_slides(n, y, out, veh, sliding, slides)
             if _release_held(n, stuck, direction, out, veh):
                 fresh = True
                 continue
@@ -569,7 +588,7 @@ def _integrate_source(
         n_out += 1
     return (
         times, states, stucks, directions, n_out, peaks, stop_time, status, accepted, rejected,
-        nfev, t, failure_component
+        nfev, t, failure_component, slides
     )  # fmt: skip
 
 
@@ -628,7 +647,7 @@ def run(problem, capacity: int | None = None, driver=None) -> RawSolution:
         capacity = sample_capacity(p.t0, p.t_end, p.output_step, p.y0.size)
     tables = p.passes_tables if p.n >= PASSES_FROM else _NO_TABLES  # (unread by the others)
     (t, y, stuck, direction, n_out, peaks, stop_time, status, accepted, rejected, nfev, t_last,
-     failure_component) = (driver or driver_for(p))(
+     failure_component, slides) = (driver or driver_for(p))(
         p.y0, p.t0, p.t_end, p.n, *p.model, *tables, p.atol, p.rtol, p.output_step,
         p.max_steps, p.corners, p.hold_until, capacity
     )  # fmt: skip
@@ -654,4 +673,5 @@ def run(problem, capacity: int | None = None, driver=None) -> RawSolution:
         rhs_evaluations=int(nfev),
         failure_time=float(t_last),
         failure_component=int(failure_component),
+        slides=slides if p.y0.size > 4 * p.n + 2 else None,
     )

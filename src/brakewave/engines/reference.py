@@ -35,6 +35,7 @@ from brakewave.physics.motion import (
     evaluate_samples,
     force_buffers,
     holding_margin,
+    sliding_rows,
     train_rhs,
 )
 
@@ -99,12 +100,13 @@ class _Train:
         return out
 
     def forces(self, t, y):
-        """Coupling forces at the columns of ``y`` (shape (m, k)) with the current modes."""
+        """:func:`brakewave.physics.motion.evaluate_samples` at the columns of ``y`` (shape
+        (m, k)) with the current modes: (accelerations, coupling forces, ...)."""
         k = t.size
         stuck = np.repeat(self.stuck[None, :], k, axis=0)
         direction = np.repeat(self.direction[None, :], k, axis=0)
         y_rows = np.ascontiguousarray(y.T)
-        return evaluate_samples(t, y_rows, stuck, direction, self.p.n, self.p.model)[1]
+        return evaluate_samples(t, y_rows, stuck, direction, self.p.n, self.p.model)
 
 
 def _interior_peaks(sol, n, cpl, peaks) -> None:
@@ -181,6 +183,9 @@ def run(problem) -> RawSolution:
     train = _Train(p)
     peaks = np.zeros((PEAK_ROWS, n - 1))
     stop_time = np.full(n, np.nan)
+    wsp = p.y0.size > 4 * n + 2  # the train has WSP states
+    slides = np.zeros(n, np.int64)
+    sliding = np.zeros(n, bool)
     t, y = p.t0, p.y0.copy()
     samples_t, samples_y, samples_s, samples_d = [], [], [], []
     next_out = 0
@@ -216,9 +221,15 @@ def run(problem) -> RawSolution:
             samples_s.append(np.repeat(train.stuck[None, :], out_times.size, axis=0))
             samples_d.append(np.repeat(train.direction[None, :], out_times.size, axis=0))
             next_out += out_times.size
-        raise_peaks(peaks, sol.t, train.forces(sol.t, sol.y))
+        forces = train.forces(sol.t, sol.y)
+        raise_peaks(peaks, sol.t, forces[1])
         raise_deflections(peaks, sol.y[1:n].T)
         _interior_peaks(sol, n, p.cpl, peaks)
+        if wsp:  # the slides begun at the accepted steps (the first point is the last one's)
+            now = sliding_rows(np.ascontiguousarray(sol.y.T), forces[5], forces[6], n, p.veh)
+            for row in now[1:] if calls > 1 else now:
+                slides += row & ~sliding
+                sliding = row
         t, y = t_stop, sol.y[:, -1].copy()
         corner = sol.status == 0 and t_bound < p.t_end  # a corner of the brake forces
         if not corner and sol.status != 1:
@@ -235,7 +246,7 @@ def run(problem) -> RawSolution:
             t, y = t_event, sol.y_events[index][0].copy()
             _switch_mode(train, index, t, y, stop_time)
         _settle(train, t, y, stop_time)
-        raise_peaks(peaks, np.array([t]), train.forces(np.array([t]), y[:, None]))
+        raise_peaks(peaks, np.array([t]), train.forces(np.array([t]), y[:, None])[1])
         if train.stuck.all() and t >= p.hold_until:  # held, and no command can free it
             status = 0
             break
@@ -257,6 +268,7 @@ def run(problem) -> RawSolution:
         max_compression_deflection=peaks[COMPRESSION_DEFLECTION],
         max_tension_deflection=peaks[TENSION_DEFLECTION],
         stop_time=stop_time,
+        slides=slides if wsp else None,
         status=status,
         failure_component=failure_component,
         accepted_steps=accepted,

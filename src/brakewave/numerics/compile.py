@@ -128,6 +128,9 @@ COMPILING_NOTICE = (
     "20–60 s; later runs load them from the disk cache"
 )
 _announced = False
+_known: set[int] = set()
+"""The kernels checked already (their ``id``): cached, or compiled by the run that followed
+the check, so a study's thousands of runs read numba's index files once."""
 
 
 def announce_compiling(kernels: Any, say: Callable[[str], Any]) -> None:
@@ -137,9 +140,11 @@ def announce_compiling(kernels: Any, say: Callable[[str], Any]) -> None:
     :func:`brakewave.simulate` as a warning of the ``brakewave`` logger; whichever comes
     first says it."""
     global _announced
-    if not _announced and any(is_cached(k) is False for k in kernels):
+    unknown = [k for k in kernels if id(k) not in _known]
+    if not _announced and any(is_cached(k) is False for k in unknown):
         say(COMPILING_NOTICE)
         _announced = True
+    _known.update(id(k) for k in unknown)
 
 
 def is_cached(dispatcher: Any) -> bool | None:

@@ -308,6 +308,32 @@ def rhs_passes(
 
 
 @kernel(inline="always")
+def sliding_now(i, n, y, used, available, veh):
+    """Whether vehicle i's wheels slide at the state ``y``, with ``used`` the adhesion its
+    friction brake uses, F/(m g), and ``available`` its μ_i [-] there: with the
+    dump-and-reapply WSP while its valves dump (mode s_i > 0), with the lagged one while its
+    brake is held at the available adhesion itself (the WSP still adapting to a drop). False
+    for a vehicle without WSP. The engines count a slide where this turns true at an
+    accepted step (:attr:`brakewave.engines.common.RawSolution.slides`)."""
+    if veh[i, V_WSP_UTIL] <= 0.0:
+        return False
+    if veh[i, V_WSP_CYCLE] > 0.0:
+        return y[5 * n + 2 + i] > 0.0
+    return used > 0.0 and used >= available * (1.0 - 1e-9)
+
+
+@kernel
+def sliding_rows(y_rows, used, available, n, veh):
+    """:func:`sliding_now` of every vehicle (columns) at every state of ``y_rows`` (rows),
+    with the adhesion ``used`` and ``available`` there (arrays of :func:`evaluate_samples`)."""
+    now = np.zeros(used.shape, np.bool_)
+    for k in range(used.shape[0]):
+        for i in range(n):
+            now[k, i] = sliding_now(i, n, y_rows[k], used[k, i], available[k, i], veh)
+    return now
+
+
+@kernel(inline="always")
 def _lagged_wsp(y, n, wsp, veh, available_out, dydt, stage):
     """The rates of the lagged WSP limits, dL/dt = (η A − L)/τ (cycles: the WSP valve's
     rates, written with the brake force)."""
