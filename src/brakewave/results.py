@@ -420,7 +420,8 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
     stiffness); friction brakes that need more adhesion than a wet rail gives while nothing
     limits them to it (no adhesion model, or no WSP: their wheels never slide); a tolerance
     looser than :data:`LOOSE_TOLERANCE`; a negative stopping distance (the train rolled
-    back); an energy audit that does not close (beyond :data:`ENERGY_RESIDUAL_LIMIT`)."""
+    back); an energy audit that does not close (beyond :data:`ENERGY_RESIDUAL_LIMIT`);
+    vehicles with WSP on a track without an adhesion model (their WSP never acts)."""
     notes = []
     for side, elements in (("compression", "buffers"), ("tension", "draw gear")):
         couplings = summary.get(f"couplings_solid_in_{side}") or []
@@ -449,6 +450,15 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             "force to the adhesion here: on a wet rail these wheels would slide and the train "
             "stop later. A track [adhesion] model with wheel-slide protection limits it "
             "(docs/brake-equipment.md)"
+        )
+    idle = [k for k, v in enumerate(scenario.train.vehicles, start=1) if v.wsp is not None]
+    if idle and not model:
+        many = len(idle) > 1
+        notes.append(
+            f"vehicle{'s' if many else ''} {ranges(idle)} {'have' if many else 'has'} wheel-slide "
+            "protection ([wsp]), but the track has no adhesion model ([track.adhesion]): "
+            "nothing limits the brakes to the adhesion, so the WSP never acts and no wheel "
+            "slides (docs/brake-equipment.md)"
         )
     notes += implausible_values(scenario)
     tolerance = (summary.get("provenance") or {}).get("tolerance")

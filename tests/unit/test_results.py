@@ -326,6 +326,18 @@ def test_the_peaks_say_how_much_of_the_stroke_each_coupling_used(result, tmp_pat
     assert summary["max_draw_gear_stroke_used"] == float(np.max(m.draw_gear_stroke_used)) > 0.0
 
 
+def test_wsp_without_an_adhesion_model_is_pointed_out():
+    """`[wsp]` on a track without `[track.adhesion]` did nothing, silently, while the run's
+    table still showed slide rows: a note now says the WSP never acts."""
+    scenario = bw.load_scenario("coaches-10x30t-wsp").updated(track={"adhesion": None})
+    notes = bw.simulate(scenario).notes()
+    assert notes == [
+        "vehicles 1–10 have wheel-slide protection ([wsp]), but the track has no adhesion "
+        "model ([track.adhesion]): nothing limits the brakes to the adhesion, so the WSP "
+        "never acts and no wheel slides (docs/brake-equipment.md)"
+    ]
+
+
 def test_values_a_forgotten_unit_gives_are_pointed_out():
     """Numbers without units are SI: `reduction = 1.0` (meant as bar) is 1 Pa and applied no
     brake, `mass = 60` made 60 kg coaches, `max_pressure = 3.8` a brake of 3.8 Pa, all
