@@ -91,7 +91,7 @@ def test_other_study_in_directory_is_refused(tmp_path) -> None:
 
 DRAW = """
 base = "coaches-10x30t"
-seed = 1
+seed = 2  # sample 0 draws a negative mass (vehicle 4)
 samples = 2
 [[random]]
 field = "train.vehicles[*].mass"
@@ -199,8 +199,10 @@ def test_an_invalid_combination_of_draws_leaves_nothing_behind(tmp_path) -> None
     from brakewave.studies.variants import check_draws
 
     path, out = tmp_path / "cross.toml", tmp_path / "out"
+    # seed 115: samples 0-2 valid, sample 3 a first phase longer than its filling, and the
+    # samples of both tables' extremes valid
     text = (
-        'base = "coaches-10x30t"\nseed = 5\nsamples = 6\nchunk_size = 1\n[[random]]\n'
+        'base = "coaches-10x30t"\nseed = 115\nsamples = 6\nchunk_size = 1\n[[random]]\n'
         'field = "train.vehicles[*].distributor.first_phase_time"\ndistribution = "uniform"\n'
         'low = "1 s"\nhigh = "3 s"\nper_item = false\n[[random]]\n'
         'field = "train.vehicles[*].distributor.filling_time"\ndistribution = "uniform"\n'

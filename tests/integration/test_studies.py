@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 import brakewave
-from brakewave.studies import parse_study, run_study, runner
+from brakewave.studies import load_study, parse_study, run_study, runner
 
 TEXT = """
 name = "small"
@@ -220,3 +220,43 @@ def test_chunks_of_a_brakewave_with_other_metrics_are_not_resumed(tmp_path) -> N
     manifest.write_text(json.dumps(older))
     with pytest.raises(ResumeError, match="chunks computed by a brakewave with other metrics"):
         prepare_directory(study, tmp_path / "out")
+
+
+CRN = """
+base = "coaches-10x30t"
+seed = 1
+samples = 2
+[[random]]
+field = "train.vehicles[*].brake.pad_friction"
+distribution = "uniform"
+low = 0.3
+high = 0.4
+per_item = true
+[[random]]
+field = "initial_speed"
+distribution = "uniform"
+low = "150 km/h"
+high = "200 km/h"
+[[composition]]
+name = "two"
+train = [{vehicle = "coach-26m-disc", count = 2}]
+[[composition]]
+name = "three"
+train = [{vehicle = "coach-26m-disc", count = 3}]
+"""
+
+
+def test_every_composition_runs_the_same_draws(tmp_path) -> None:
+    """The audit's case: sample 0 ran at 43.67 m/s with two coaches and at 54.84 m/s with
+    three, the per-item pad friction before it having drawn one number more."""
+    path = tmp_path / "crn.toml"
+    path.write_text(CRN)
+    table = run_study(load_study(path), tmp_path / "o", workers=1).table
+    two, three = (
+        table[table["composition"] == name].set_index("sample") for name in ("two", "three")
+    )
+    assert (table["status"] == "train stopped").all()
+    shared = ["initial_speed", *(f"train.vehicles[{k}].brake.pad_friction" for k in (1, 2))]
+    pd.testing.assert_frame_equal(two[shared], three[shared])
+    assert three["train.vehicles[3].brake.pad_friction"].notna().all()
+    assert two["train.vehicles[3].brake.pad_friction"].isna().all()

@@ -4,10 +4,14 @@ Variants are numbered ``0 … n − 1``: compositions outermost, then the grid (
 axis slowest), then the random samples. Variant ``k`` is ``(composition c, grid point g,
 sample s)`` with ``k = (c · G + g) · S + s``.
 
-The random draws of sample ``s`` come from ``numpy.random.default_rng([seed, s])``, drawn in
-the order of the ``[[random]]`` tables. They depend on nothing else (not the worker, the chunk,
-the composition or the grid point): every composition and grid point sees the same scatter
-(common random numbers), and the same seed gives the same table on any number of workers.
+Each ``[[random]]`` table ``j`` (from 1) draws sample ``s`` from its own stream,
+``numpy.random.default_rng(numpy.random.SeedSequence(seed, spawn_key=(s, j)))`` (:func:`stream`):
+one uniform u per draw, the k-th uniform for the k-th item a per-item path matches, the value
+the distribution's quantile function at u. A draw depends on nothing else (not the worker, the
+chunk, the grid point, the composition, nor how many numbers another table drew): every
+composition and grid point sees the same scatter (common random numbers), item k of a sample
+gets the same draw in a train of any length, and the same seed gives the same table on any
+number of workers.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ __all__ = [
     "DISTRIBUTIONS",
     "Distribution",
     "count",
+    "stream",
     "variant",
     "variant_index",
 ]
@@ -38,46 +43,54 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Distribution:
-    """A distribution of random draws: its keys in a ``[[random]]`` table and its sampler.
+    """A distribution of random draws: its keys in a ``[[random]]`` table and its quantile
+    function (inverse CDF).
 
-    ``draw(rng, parameters, size)`` returns ``size`` draws; quantities are in SI units.
+    ``quantile(parameters, u)`` maps uniforms ``u`` in [0, 1) to draws, one to one; quantities
+    are in SI units. Every draw being a function of one uniform, the k-th draw of a stream does
+    not depend on how many are drawn: item k of a per-item table gets the same value in a
+    train of any length.
     """
 
     required: tuple[str, ...]
     optional: tuple[str, ...]
-    draw: Callable[[np.random.Generator, Mapping[str, Any], int], np.ndarray]
+    quantile: Callable[[Mapping[str, Any], np.ndarray], np.ndarray]
+
+    def draw(self, rng: np.random.Generator, parameters: Mapping[str, Any], size: int):
+        """``size`` draws from ``rng``: the quantiles of its next ``size`` uniforms."""
+        return self.quantile(parameters, rng.random(size))
 
 
-def _truncated_normal(rng: np.random.Generator, mean: float, std: float, low, high, size):
-    """Normal draws restricted to [low, high] by inverting the CDF (one uniform per draw)."""
+def _truncated_normal(u: np.ndarray, mean: float, std: float, low, high) -> np.ndarray:
+    """Quantiles of the normal distribution restricted to [low, high] (inverse CDF)."""
     lo = 0.0 if low is None else special.ndtr((low - mean) / std)
     hi = 1.0 if high is None else special.ndtr((high - mean) / std)
-    u = lo + (hi - lo) * rng.uniform(size=size)
-    return mean + std * special.ndtri(u)
+    return mean + std * special.ndtri(lo + (hi - lo) * u)
 
 
-def _normal(rng, p, size):
-    return _truncated_normal(rng, p["mean"], p["std"], p.get("low"), p.get("high"), size)
+def _normal(p, u):
+    return _truncated_normal(u, p["mean"], p["std"], p.get("low"), p.get("high"))
 
 
-def _lognormal(rng, p, size):
+def _lognormal(p, u):
     """ln X normal with median ``median`` and standard deviation ``sigma``."""
     log = lambda v: None if v is None else np.log(v)  # noqa: E731
     mu = np.log(p["median"])
-    return np.exp(
-        _truncated_normal(rng, mu, p["sigma"], log(p.get("low")), log(p.get("high")), size)
-    )
+    return np.exp(_truncated_normal(u, mu, p["sigma"], log(p.get("low")), log(p.get("high"))))
 
 
-def _uniform(rng, p, size):
-    return p["low"] + (p["high"] - p["low"]) * rng.uniform(size=size)
+def _uniform(p, u):
+    return p["low"] + (p["high"] - p["low"]) * u
 
 
-def _choice(rng, p, size):
+def _choice(p, u):
+    """Value i where the cumulative weights first exceed u (equal weights without
+    ``weights``); the last cumulative weight is 1 exactly, so u < 1 always picks one, and a
+    value of weight 0 never."""
     values = p["values"]
-    weights = p.get("weights")
-    probabilities = None if weights is None else np.asarray(weights) / np.sum(weights)
-    picks = rng.choice(len(values), size=size, p=probabilities)
+    weights = np.asarray(p["weights"] if "weights" in p else [1.0] * len(values))
+    cumulative = np.cumsum(weights)
+    picks = np.searchsorted(cumulative / cumulative[-1], u, side="right")
     return np.array([values[i] for i in picks], dtype=object)
 
 
@@ -88,6 +101,16 @@ DISTRIBUTIONS: dict[str, Distribution] = {
     "uniform": Distribution(("low", "high"), (), _uniform),
     "choice": Distribution(("values",), ("weights",), _choice),
 }
+
+
+def stream(seed: int, sample: int, table: int) -> np.random.Generator:
+    """The random stream of ``[[random]]`` table ``table`` (from 1) in sample ``sample``.
+
+    A spawn key of :class:`numpy.random.SeedSequence` per (sample, table): streams that are
+    independent of one another and of the scenario's own streams from ``default_rng([seed,
+    i])`` (the adhesion's), even for a study seed equal to the scenario's.
+    """
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(sample, table)))
 
 
 def count(study: Study) -> int:
@@ -118,10 +141,10 @@ def _draws(study: Study, sample: int, data: Mapping[str, Any]):
     sources: dict[str, int] = {}
     if not study.random:
         return assignments, columns, sources
-    rng = np.random.default_rng([study.seed, sample])
     for k, parameter in enumerate(study.random, start=1):
         where = locations(data, parameter.path, study.file, f"random[{k}].field")
         size = len(where) if parameter.per_item else 1
+        rng = stream(study.seed, sample, k)  # its own: no table shifts another's draws
         values = DISTRIBUTIONS[parameter.distribution].draw(rng, parameter.parameters, size)
         values = [_plain(v) for v in values]
         if parameter.per_item:

@@ -60,6 +60,139 @@ def test_common_random_numbers_across_compositions(study) -> None:
     assert variant(study, 3)[0] == a  # and again, bit for bit
 
 
+CRN = """
+base = "{base}"
+seed = 1
+samples = 2
+[[random]]
+field = "train.vehicles[*].brake.pad_friction"
+distribution = "uniform"
+low = 0.3
+high = 0.4
+per_item = true
+[[random]]
+{later}
+[[composition]]
+name = "two"
+train = [{{ vehicle = "coach-26m-disc", count = 2 }}]
+[[composition]]
+name = "three"
+train = [{{ vehicle = "coach-26m-disc", count = 3 }}]
+"""
+
+
+@pytest.mark.parametrize(
+    ("base", "later"),
+    [
+        (
+            "coaches-10x30t",
+            'field = "initial_speed"\ndistribution = "uniform"\nlow = "150 km/h"\n'
+            'high = "200 km/h"',
+        ),
+        (
+            "coaches-10x30t-wsp",
+            'field = "track.adhesion.mean"\ndistribution = "lognormal"\nmedian = 0.12\n'
+            "sigma = 0.2\nlow = 0.05\nhigh = 0.3",
+        ),
+    ],
+    ids=["initial_speed", "track.adhesion.mean"],
+)
+def test_a_per_item_table_does_not_shift_the_draws_of_later_tables(base, later) -> None:
+    """A per-item table drew one number per vehicle from the sample's one stream, so every
+    later table's draws depended on the train's length: sample 0 drew 43.67 m/s in a
+    composition of two coaches and 54.84 m/s in one of three. Each table now has its own
+    stream, and a sample draws the same in every composition."""
+    study = parse_study(CRN.format(base=base, later=later), file="s.toml", directory=Path("."))
+    field = study.random[1].path.text
+    for sample in range(study.samples):
+        two, two_scenario = variant(study, sample)
+        three, three_scenario = variant(study, study.samples + sample)
+        assert (two["composition"], three["composition"]) == ("two", "three")
+        assert two[field] == three[field]
+        assert two_scenario.initial_speed == three_scenario.initial_speed
+        assert two_scenario.track == three_scenario.track
+        for k in (1, 2):  # the vehicles both trains have
+            column = f"train.vehicles[{k}].brake.pad_friction"
+            assert two[column] == three[column]
+    assert variant(study, 0)[0][field] != variant(study, 1)[0][field]  # two samples, two draws
+
+
+SHARED = """
+base = "coaches-10x30t"
+seed = 2026
+samples = 3
+[[random]]
+field = "train.vehicles[*].brake.pad_friction"
+distribution = "uniform"
+low = 0.3
+high = 0.4
+per_item = true
+[[random]]
+field = "train.vehicles[*].distributor.filling_time"
+distribution = "normal"
+mean = "4 s"
+std = "0.5 s"
+low = "3 s"
+high = "5 s"
+per_item = true
+[[random]]
+field = "train.vehicles[*].mass"
+distribution = "choice"
+values = ["30 t", "40 t", "50 t"]
+weights = [1, 2, 1]
+per_item = true
+[[random]]
+field = "train.vehicles[*].load"
+distribution = "lognormal"
+median = "4 t"
+sigma = 0.5
+high = "10 t"
+per_item = true
+[[random]]
+field = "brake_command.time"
+distribution = "uniform"
+low = "0 s"
+high = "1 s"
+[[composition]]
+name = "two"
+train = [{ vehicle = "coach-26m-disc", count = 2 }]
+[[composition]]
+name = "three"
+train = [{ vehicle = "coach-26m-disc", count = 3 }]
+[[composition]]
+name = "ten"
+train = [{ vehicle = "coach-26m-disc", count = 10 }]
+"""
+
+
+def test_item_k_draws_the_same_in_a_train_of_any_length() -> None:
+    """Per-item draws of every distribution, one table after another: vehicle k of a sample
+    gets the same values whatever the length of its train, and so does a scalar table after
+    them."""
+    study = parse_study(SHARED, file="s.toml", directory=Path("."))
+    fields = [p.path.text.replace("[*]", "[{k}]") for p in study.random[:4]]
+    for sample in range(study.samples):
+        rows = [variant(study, c * study.samples + sample)[0] for c in range(3)]
+        assert [row["composition"] for row in rows] == ["two", "three", "ten"]
+        assert rows[0]["brake_command.time"] == rows[1]["brake_command.time"]
+        assert rows[1]["brake_command.time"] == rows[2]["brake_command.time"]
+        for field in fields:
+            for k in (1, 2):
+                assert rows[0][field.format(k=k)] == rows[2][field.format(k=k)]
+            for k in (1, 2, 3):
+                assert rows[1][field.format(k=k)] == rows[2][field.format(k=k)]
+            ten = [rows[2][field.format(k=k)] for k in range(1, 11)]
+            assert len(set(ten)) > 1  # one draw per item, not one for all
+
+
+def test_a_choice_never_picks_a_value_of_weight_zero() -> None:
+    quantile = DISTRIBUTIONS["choice"].quantile
+    u = np.array([0.0, 0.5, np.nextafter(1.0, 0.0)])
+    picks = quantile({"values": ("a", "b", "c"), "weights": (1.0, 1.0, 0.0)}, u)
+    assert list(picks) == ["a", "b", "b"]
+    assert list(quantile({"values": ("a", "b", "c")}, u)) == ["a", "b", "c"]
+
+
 @pytest.mark.parametrize("name", sorted(DISTRIBUTIONS))
 def test_distributions_respect_bounds(name) -> None:
     parameters = {
@@ -83,9 +216,10 @@ def test_max_jerk_ignores_vehicles_at_rest() -> None:
 
 
 def test_an_invalid_draw_names_the_random_table_and_the_variant() -> None:
+    # seed 2: sample 0 draws a negative mass for vehicle 4 (the draws of docs/studies.md)
     text = """
 base = "coaches-10x30t"
-seed = 1
+seed = 2
 samples = 5
 [[random]]
 field = "train.vehicles[*].mass"
@@ -99,7 +233,7 @@ per_item = true
         variant(study, 0)
     assert info.value.file == "s.toml" and info.value.field == "random[1]"
     assert "variant 0 (sample 0)" in str(info.value)
-    assert "train.vehicles[3].mass" in str(info.value) and "'low' and 'high'" in str(info.value)
+    assert "train.vehicles[4].mass" in str(info.value) and "'low' and 'high'" in str(info.value)
 
 
 def test_a_swept_brake_position_brings_its_own_times() -> None:
