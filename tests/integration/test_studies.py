@@ -222,6 +222,24 @@ def test_chunks_of_a_brakewave_with_other_metrics_are_not_resumed(tmp_path) -> N
         prepare_directory(study, tmp_path / "out")
 
 
+def test_chunks_drawn_by_another_scheme_are_not_resumed(tmp_path) -> None:
+    """The draws of a sample changed when each [[random]] table got its own stream: chunks
+    drawn before would have been resumed with chunks drawn after."""
+    import json
+
+    from brakewave.studies import ResumeError
+    from brakewave.studies.runner import prepare_directory
+
+    _, study = _study(tmp_path, samples=2, chunk=2)
+    prepare_directory(study, tmp_path / "out")
+    manifest = tmp_path / "out" / "study.json"
+    older = json.loads(manifest.read_text())
+    del older["draws"]  # as an older brakewave wrote it
+    manifest.write_text(json.dumps(older))
+    with pytest.raises(ResumeError, match="random draws an older brakewave made"):
+        prepare_directory(study, tmp_path / "out")
+
+
 CRN = """
 base = "coaches-10x30t"
 seed = 1

@@ -3,7 +3,8 @@ finish, resumed after an interruption.
 
 Output directory::
 
-    DIR/study.json               the study file, its fingerprint, seed, counts, version
+    DIR/study.json               the study file, its fingerprint, seed, counts, version and
+                                 the scheme of the random draws
     DIR/chunks/chunk-XXXXX.parquet   one file per finished chunk (written atomically)
     DIR/results.parquet, .csv    the table, a row per variant, sorted by variant id
     DIR/summary.json, *.png      statistics and figures (:mod:`brakewave.studies.analysis`)
@@ -34,7 +35,7 @@ from brakewave.errors import BrakewaveError, ScenarioError
 from brakewave.io.results_files import atomic_write, atomic_write_bytes
 from brakewave.studies.evaluate import METRICS, evaluate
 from brakewave.studies.spec import Study
-from brakewave.studies.variants import check_draws, count, variant
+from brakewave.studies.variants import DRAW_SCHEME, check_draws, count, variant
 
 __all__ = [
     "ResumeError",
@@ -159,6 +160,7 @@ def _manifest(study: Study) -> dict:
         "output_step": study.output_step,
         "brakewave_version": _package_version(),
         "metrics": list(METRICS),
+        "draws": DRAW_SCHEME,
     }
 
 
@@ -178,6 +180,12 @@ def prepare_directory(study: Study, directory: Path) -> None:
                 f"{directory} holds chunks computed by a brakewave with other metrics "
                 f"({found.get('brakewave_version', 'unknown')}); resuming would mix tables "
                 "with and without them: choose another output directory, or remove this one"
+            )
+        if study.random and found.get("draws") != DRAW_SCHEME:  # drawn by an older brakewave
+            raise ResumeError(
+                f"{directory} holds chunks whose random draws an older brakewave made "
+                f"({found.get('brakewave_version', 'unknown')}), by another scheme; resuming "
+                "would mix two sets of draws: choose another output directory, or remove this one"
             )
         return
     payload = json.dumps(_manifest(study), indent=2).encode()

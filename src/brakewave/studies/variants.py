@@ -33,12 +33,18 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DISTRIBUTIONS",
+    "DRAW_SCHEME",
     "Distribution",
     "count",
     "stream",
     "variant",
     "variant_index",
 ]
+
+#: Name of the scheme by which :func:`stream` and :class:`Distribution` turn a seed into the
+#: draws, recorded in ``study.json``: a directory of chunks drawn by another scheme (before
+#: brakewave drew each ``[[random]]`` table from its own stream) is not resumed.
+DRAW_SCHEME = "seed-sequence(seed, spawn_key=(sample, table)), quantile of one uniform per item"
 
 
 @dataclass(frozen=True)
