@@ -8,8 +8,9 @@ monotonically with the parameter, 0 when it does not depend on it in rank. Per-i
 (one column per vehicle) are ranked column by column.
 
 A factor without an order (a brake position, a transmission, a ``choice`` of names, the
-composition) has no sign of influence; its sensitivity is the correlation ratio η of the
-metric's ranks over the factor's levels,
+composition, a varied scenario ``seed``, whose number names a random history and measures
+nothing) has no sign of influence; its sensitivity is the correlation ratio η of the metric's
+ranks over the factor's levels,
 
     η² = Σ_g n_g (r̄_g − r̄)² / Σ_k (r_k − r̄)²
 
@@ -61,6 +62,10 @@ _PLOTTED = ("stopping_distance", "max_compression", "max_tension", "max_decelera
 _SENSITIVITY_OF = ("stopping_distance", "max_compression")
 _FIXED = {"variant", "sample", "composition", "status", "steps"}
 _IDS = {"variant", "sample", "status", "steps"}
+#: Numeric columns without an order: a scenario's ``seed`` names one history of its random
+#: draws (the adhesion's), and seed 2 is not more of anything than seed 1. Ranked as a
+#: factor (η), never as a parameter (ρ).
+_UNORDERED = {"seed"}
 #: Axis label and display scale of the plotted metrics (the table stays SI: N shown as kN).
 _DISPLAY = {
     "stopping_distance": ("stopping distance [m]", 1.0),
@@ -76,17 +81,17 @@ _DISPLAY = {
 
 def parameter_columns(table: pd.DataFrame) -> list[str]:
     """The varied numeric parameters of ``table`` (columns that are not metrics or ids and
-    take more than one value)."""
-    names = [c for c in table.columns if c not in _FIXED and c not in METRICS]
+    take more than one value; a ``seed`` is a factor: :func:`factor_columns`)."""
+    names = [c for c in table.columns if c not in _FIXED | _UNORDERED and c not in METRICS]
     numeric = [c for c in names if pd.api.types.is_numeric_dtype(table[c])]
     return [c for c in numeric if table[c].nunique(dropna=True) > 1]
 
 
 def factor_columns(table: pd.DataFrame) -> list[str]:
     """The varied factors of ``table`` without an order: non-numeric columns that take more
-    than one value, the composition included."""
+    than one value, the composition and a varied ``seed`` included."""
     names = [c for c in table.columns if c not in _IDS and c not in METRICS]
-    factors = [c for c in names if not pd.api.types.is_numeric_dtype(table[c])]
+    factors = [c for c in names if c in _UNORDERED or not pd.api.types.is_numeric_dtype(table[c])]
     return [c for c in factors if table[c].nunique(dropna=True) > 1]
 
 

@@ -182,6 +182,45 @@ def test_a_factor_without_an_order_gets_its_correlation_ratio() -> None:
     assert factor_sensitivity(failed, "stopping_distance")["position"] == pytest.approx(1.0)
 
 
+def test_a_varied_seed_is_a_factor_not_a_parameter() -> None:
+    """A drawn scenario seed was ranked as a number ("most influential on max_compression:
+    seed (ρ +0.33)"): seed 4 is not more of anything than seed 1. It is a factor, with the
+    correlation ratio η of the metric's ranks over the seeds, as a grid axis over seeds is."""
+    from brakewave.studies.analysis import (
+        factor_columns,
+        factor_sensitivity,
+        parameter_columns,
+        strongest,
+    )
+
+    n = 80
+    seed = np.arange(n) % 4 + 1  # drawn or swept: integers
+    x = np.linspace(0.3, 0.4, n)
+    history = np.array([0.0, 3.0, 1.0, 2.0])[seed - 1]  # what each seed's history does
+    table = pd.DataFrame(
+        {
+            "variant": np.arange(n),
+            "sample": np.arange(n),
+            "seed": seed,
+            "friction": x,
+            "stopping_distance": 2000.0 + 100.0 * seed - 1000.0 * x,  # grows with its number
+            "max_compression": 1e4 * history + 1e3 * x,
+            "status": "train stopped",
+        }
+    )
+    assert parameter_columns(table) == ["friction"]
+    assert factor_columns(table) == ["seed"]
+    study = SimpleNamespace(name="t", file="t.toml", seed=1, output_step=0.1, limits={})
+    content = summary(table, study)
+    for metric in ("stopping_distance", "max_compression"):
+        assert set(content["sensitivity"][metric]) == {"friction"}  # no ρ of a seed
+        eta = content["factor_sensitivity"][metric]["seed"]
+        assert eta == pytest.approx(factor_sensitivity(table, metric)["seed"])
+    assert content["factor_sensitivity"]["max_compression"]["seed"] > 0.9
+    assert strongest(content, "max_compression")[0][::2] == ("seed", True)  # shown as (η …)
+    assert {"tornado.png", "scatter.png"} <= set(render_analysis(table, study))
+
+
 def test_factors_appear_in_the_summary_and_the_figures() -> None:
     from matplotlib.colors import to_hex
 
