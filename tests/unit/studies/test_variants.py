@@ -193,6 +193,23 @@ def test_a_choice_never_picks_a_value_of_weight_zero() -> None:
     assert list(quantile({"values": ("a", "b", "c")}, u)) == ["a", "b", "c"]
 
 
+def test_every_variant_keeps_the_base_seed_unless_the_study_varies_it() -> None:
+    """The study's seed seeds its draws, not the scenarios: a Monte Carlo over pad friction
+    on a WSP case repeats the base's adhesion history (docs/studies.md)."""
+    text = (
+        'base = "coaches-10x30t-wsp"\nseed = 3\nsamples = 3\n[[random]]\n'
+        'field = "train.vehicles[*].brake.pad_friction"\ndistribution = "uniform"\n'
+        'low = 0.3\nhigh = 0.4\nper_item = false\n[[composition]]\nname = "five"\n'
+        'train = [{ vehicle = "coach-26m-disc", count = 5 }]\n'
+    )
+    study = parse_study(text, file="s.toml", directory=Path("."))
+    assert [variant(study, k)[1].seed for k in range(3)] == [1, 1, 1]  # the case's seed = 1
+    swept = parse_study(
+        text + '[[grid]]\nfield = "seed"\nvalues = [4, 9]\n', file="s.toml", directory=Path(".")
+    )
+    assert [variant(swept, k)[1].seed for k in range(6)] == [4, 4, 4, 9, 9, 9]
+
+
 @pytest.mark.parametrize("name", sorted(DISTRIBUTIONS))
 def test_distributions_respect_bounds(name) -> None:
     parameters = {
