@@ -128,8 +128,13 @@ def _fixed_margins(ax: Axes, legend_outside: bool) -> None:
         labels = ax.get_legend_handles_labels()[1]
         width = 0.065 * max((len(label) for label in labels), default=0) + 0.55  # [in]
         right = max(0.55, 1.0 - (width + 0.1) / figure.get_figwidth())
+    # the left margin from the longest tick label: "−4000" and the axis label beside it did
+    # not fit in the 0.09 of the figure that suited "17.5"
+    ticks = ax.yaxis.get_major_formatter().format_ticks(list(ax.get_yticks()))
+    widest = max((len(text) for text in ticks), default=4)
+    left = max(0.09, (0.5 + 0.1 * widest) / figure.get_figwidth())
     figure.set_layout_engine(None)
-    figure.subplots_adjust(left=0.09, right=right, bottom=0.11, top=0.92)
+    figure.subplots_adjust(left=left, right=right, bottom=0.11, top=0.92)
 
 
 def _plot_lines(
@@ -500,26 +505,30 @@ def _mark_train_peaks(ax: Axes, run: Any, number, compression, tension) -> None:
         when = "" if times is None else f" at {float(np.asarray(times)[j]):.2f} s"
         if times is not None and float(np.asarray(times)[j]) >= _first_stop(run) - 1e-3:
             when += ",\nas the vehicles come to rest"
+        # right of the point, or left of it in the last third of the train, so that the
+        # label stays inside the axes (a peak at coupling 76 of 79 ran off the figure)
+        late = number[j] - number[0] > 0.65 * max(number[-1] - number[0], 1)
         ax.annotate(
             f"max {side} {peaks[j] / NEWTON_PER_KILONEWTON:,.1f} kN\ncoupling {j + 1}{when}",
             (number[j], sign * peaks[j] / NEWTON_PER_KILONEWTON),
-            xytext=(6, 8 * sign),
+            xytext=(-6 if late else 6, 8 * sign),
             textcoords="offset points",
             fontsize="small",
+            ha="right" if late else "left",
             va="bottom" if sign > 0 else "top",
             bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.8, "lw": 0},
         )
-    for solid, peaks, sign, what in (
-        (getattr(metrics, "solid_compression", None), compression, 1.0, "buffers solid"),
-        (getattr(metrics, "solid_tension", None), tension, -1.0, "draw gear solid"),
-    ):
+    for solid, peaks, sign, what, marker in (
+        (getattr(metrics, "solid_compression", None), compression, 1.0, "buffers solid", "o"),
+        (getattr(metrics, "solid_tension", None), tension, -1.0, "draw gear solid", "s"),
+    ):  # rings of the side's own marker (compression circles, tension squares)
         if solid is None or not np.any(solid):
             continue
         ring = np.asarray(solid, dtype=bool)
         ax.plot(
             number[ring],
             sign * peaks[ring] / NEWTON_PER_KILONEWTON,
-            "o",
+            marker,
             markerfacecolor="none",
             markeredgecolor="black",
             markersize=9,

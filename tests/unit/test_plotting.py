@@ -302,6 +302,31 @@ def test_one_runs_peaks_say_where_and_when_and_mark_solid_couplings() -> None:
     assert not any("coupling" in t.get_text() for t in ax.texts)
 
 
+def test_the_peak_figure_of_a_long_train_keeps_its_labels_inside() -> None:
+    """A loco and 79 coaches: the label of the peak at coupling 76 ran off the figure's right
+    edge, the axis label off its left one ("−4000"), and the rings of solid buffers and of
+    solid draw gear were the same open circle. Now a late peak's label sits left of it, the
+    left margin fits the tick labels, and the draw gear's rings are squares."""
+    import brakewave
+    from brakewave.io.scenario_file import parse_scenario
+
+    text = (
+        'name = "l80"\ninitial_speed = "160 km/h"\n[[train]]\nvehicle = "loco-6axle-120t-disc"\n'
+        '[[train]]\nvehicle = "coach-26m-disc"\ncount = 79\n'
+    )
+    run = brakewave.simulate(parse_scenario(text, file="l80.toml"))
+    ax = plotting.plot_peak_forces(run, ax=plotting._file_axes())  # as `brakewave run` draws
+    figure = ax.get_figure()
+    figure.draw_without_rendering()  # lays the figure out as saving it does
+    width = figure.bbox.width
+    for label in ax.texts:
+        box = label.get_window_extent()
+        assert box.x0 >= 0.0 and box.x1 <= width, label.get_text()
+    assert ax.yaxis.label.get_window_extent().x0 >= 0.0
+    rings = {line.get_label(): line.get_marker() for line in ax.get_lines()}
+    assert rings["buffers solid"] == "o" and rings["draw gear solid"] == "s"
+
+
 def test_force_histories_mark_the_commands_and_the_phases() -> None:
     """A schedule's steps (service, release, emergency) were marked nowhere; the time all
     forces are equal and the standstill neither. A run whose onset of braking covers most of
