@@ -421,7 +421,8 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
     limits them to it (no adhesion model, or no WSP: their wheels never slide); a tolerance
     looser than :data:`LOOSE_TOLERANCE`; a negative stopping distance (the train rolled
     back); an energy audit that does not close (beyond :data:`ENERGY_RESIDUAL_LIMIT`);
-    vehicles with WSP on a track without an adhesion model (their WSP never acts)."""
+    vehicles with WSP on a track without an adhesion model (their WSP never acts); a
+    ``brake_command.time`` given with a schedule (the steps' own times apply)."""
     notes = []
     for side, elements in (("compression", "buffers"), ("tension", "draw gear")):
         couplings = summary.get(f"couplings_solid_in_{side}") or []
@@ -450,6 +451,12 @@ def run_notes(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             "force to the adhesion here: on a wet rail these wheels would slide and the train "
             "stop later. A track [adhesion] model with wheel-slide protection limits it "
             "(docs/brake-equipment.md)"
+        )
+    command = scenario.brake_command
+    if command.kind == "schedule" and "time" in command.model_fields_set:
+        notes.append(
+            f"brake_command.time = {command.time:g} s is not used with a schedule: the steps "
+            f"give their own times (the first at {command.schedule[0].time:g} s)"
         )
     idle = [k for k, v in enumerate(scenario.train.vehicles, start=1) if v.wsp is not None]
     if idle and not model:

@@ -338,6 +338,26 @@ def test_wsp_without_an_adhesion_model_is_pointed_out():
     ]
 
 
+def test_a_command_time_given_with_a_schedule_is_pointed_out():
+    """`brake_command.time` is ignored with a schedule (documented): a user who wrote it got
+    no word of it."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.results import run_notes
+
+    text = (
+        'name = "s"\ninitial_speed = "100 km/h"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+        'count = 3\n[brake_command]\nkind = "schedule"\ntime = "5 s"\n'
+        '[[brake_command.schedule]]\ntime = "2 s"\naction = "emergency"\n'
+    )
+    scenario = parse_scenario(text, file="s.toml")
+    assert run_notes({}, scenario) == [
+        "brake_command.time = 5 s is not used with a schedule: the steps give their own times "
+        "(the first at 2 s)"
+    ]
+    without = parse_scenario(text.replace('time = "5 s"\n', ""), file="s.toml")
+    assert run_notes({}, without) == []
+
+
 def test_values_a_forgotten_unit_gives_are_pointed_out():
     """Numbers without units are SI: `reduction = 1.0` (meant as bar) is 1 Pa and applied no
     brake, `mass = 60` made 60 kg coaches, `max_pressure = 3.8` a brake of 3.8 Pa, all
