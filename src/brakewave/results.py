@@ -536,6 +536,9 @@ written without a unit is read in kg (:func:`implausible_values`)."""
 WEAKEST_CYLINDER = 0.5e5
 """[Pa] A maximum cylinder pressure below this (0.5 bar, against the usual 3.8 bar) is
 pointed out: a pressure written without a unit is read in Pa."""
+WEAKEST_MAGNET = 1000.0
+"""[N] A track brake magnet attracting less than this (1 kN, against 35 to over 70 kN,
+physics.md §2.3) is pointed out: a force written without a unit is read in N."""
 FASTEST_TRAIN = 350.0 / 3.6
 """[m/s] 350 km/h, about the fastest trains in service: a higher initial speed is pointed
 out (a speed written without a unit is read in m/s)."""
@@ -573,7 +576,8 @@ def implausible_values(scenario: Scenario) -> list[str]:
     units: 60 is 60 kg, 3.8 is 3.8 Pa, 100 is 100 m/s), in words: vehicles lighter than
     :data:`LIGHTEST_VEHICLE`, and a tare or a load lighter than it (of a vehicle with a
     load) or a load control's masses lighter than it, maximum cylinder pressures (and the
-    empty stage's, under a load control) below :data:`WEAKEST_CYLINDER`, an
+    empty stage's, under a load control) below :data:`WEAKEST_CYLINDER`, track brake
+    magnets attracting less than :data:`WEAKEST_MAGNET`, an
     initial speed above :data:`FASTEST_TRAIN`, and service steps whose reduction is below the
     distributors' ``minimum_reduction`` (they apply no brake at all)."""
     notes = []
@@ -602,6 +606,19 @@ def implausible_values(scenario: Scenario) -> list[str]:
         ]
         always = ", so its load control always sees a loaded vehicle"
         notes += _light_masses(f"the distributor's {name}", masses, always)
+    magnets = [
+        (k, v.track_brake.attraction_force)
+        for k, v in enumerate(vehicles, start=1)
+        if v.track_brake is not None and v.track_brake.attraction_force < WEAKEST_MAGNET
+    ]
+    if magnets:
+        force, many = min(f for _, f in magnets), len(magnets) > 1
+        notes.append(
+            f"the track brake magnets' attraction_force of vehicle{'s' if many else ''} "
+            f"{ranges([k for k, _ in magnets])} is {'as low as ' if many else ''}{force:g} N "
+            f'(35 to over 70 kN is usual): a force written without a unit is read in N (write '
+            f'"{force:g} kN")'
+        )
     braked = [(k, v) for k, v in enumerate(vehicles, start=1) if v.brake is not None]
     for key, what in (
         ("max_pressure", "the maximum cylinder pressure"),

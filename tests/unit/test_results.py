@@ -338,6 +338,22 @@ def test_wsp_without_an_adhesion_model_is_pointed_out():
     ]
 
 
+def test_a_magnet_force_without_its_unit_is_pointed_out():
+    """`attraction_force = 70` (meant as kN) gave magnets of 70 N without a word."""
+    from brakewave.io.scenario_file import parse_scenario
+    from brakewave.results import implausible_values
+
+    text = (
+        'name = "m"\ninitial_speed = "160 km/h"\n[vehicles.c]\nextends = "coach-26m-disc"\n'
+        "[vehicles.c.track_brake]\nattraction_force = 70\n"
+        '[[train]]\nvehicle = "c"\ncount = 2\n[[train]]\nvehicle = "coach-26m-disc"\n'
+    )
+    assert implausible_values(parse_scenario(text, file="m.toml")) == [
+        "the track brake magnets' attraction_force of vehicles 1–2 is as low as 70 N (35 to "
+        'over 70 kN is usual): a force written without a unit is read in N (write "70 kN")'
+    ]
+
+
 def test_a_command_time_given_with_a_schedule_is_pointed_out():
     """`brake_command.time` is ignored with a schedule (documented): a user who wrote it got
     no word of it."""
