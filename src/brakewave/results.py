@@ -616,7 +616,7 @@ def implausible_values(scenario: Scenario) -> list[str]:
         notes.append(
             f"the track brake magnets' attraction_force of vehicle{'s' if many else ''} "
             f"{ranges([k for k, _ in magnets])} is {'as low as ' if many else ''}{force:g} N "
-            f'(35 to over 70 kN is usual): a force written without a unit is read in N (write '
+            f"(35 to over 70 kN is usual): a force written without a unit is read in N (write "
             f'"{force:g} kN")'
         )
     braked = [(k, v) for k, v in enumerate(vehicles, start=1) if v.brake is not None]
