@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
+from brakewave.components.brake import WEAKEST_CYLINDER
 from brakewave.metrics import Metrics
 from brakewave.scenario import Scenario
 
@@ -533,9 +534,6 @@ braking at once: 3e-15 N); :meth:`Result.summary` gives it no coupling or time."
 LIGHTEST_VEHICLE = 1000.0
 """[kg] A vehicle lighter than this is pointed out: rail vehicles weigh tonnes, and a mass
 written without a unit is read in kg (:func:`implausible_values`)."""
-WEAKEST_CYLINDER = 0.5e5
-"""[Pa] A maximum cylinder pressure below this (0.5 bar, against the usual 3.8 bar) is
-pointed out: a pressure written without a unit is read in Pa."""
 WEAKEST_MAGNET = 1000.0
 """[N] A track brake magnet attracting less than this (1 kN, against 35 to over 70 kN,
 physics.md §2.3) is pointed out: a force written without a unit is read in N."""

@@ -588,3 +588,22 @@ def test_small_mistakes_get_pointed_messages(runner, tmp_path) -> None:
     )
     outcome = runner.invoke(app, ["run", "b.toml"])
     assert outcome.exit_code == 2 and "(got true)" in outcome.output
+
+
+def test_an_inherited_value_clashing_with_the_users_names_the_users_field(runner, tmp_path) -> None:
+    """A wagon extending the library's with ``max_pressure = 3.8`` (3.8 Pa) was told of an
+    error in the packaged vehicles.toml (its max_pressure_empty, 2.2 bar)."""
+    (tmp_path / "w.toml").write_text(
+        'name = "t"\ninitial_speed = "100 km/h"\n[vehicles.w]\nextends = "wagon-4axle-block"\n'
+        '[vehicles.w.distributor]\nmax_pressure = 3.8\n[[train]]\nvehicle = "w"\ncount = 3\n'
+    )
+    outcome = runner.invoke(app, ["run", "w.toml"])
+    assert outcome.exit_code == 2, outcome.output
+    assert outcome.stdout == "" and "Traceback" not in outcome.output
+    assert outcome.stderr.splitlines() == [
+        "error: w.toml, field 'vehicles.w.distributor.max_pressure': max_pressure_empty "
+        "(220000 Pa = 2.2 bar) must not exceed max_pressure (3.8 Pa = 3.8e-05 bar): a pressure "
+        'written without a unit is read in Pa (write "3.8 bar") (got 3.8); valid: ≥ 220000 Pa '
+        "= 2.2 bar (max_pressure_empty) and ≤ 1e+06 Pa = 10 bar"
+    ]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["w.toml"]  # nothing written

@@ -33,6 +33,7 @@ __all__ = [
     "BRAKE_POSITIONS",
     "MAX_CURVE_POINTS",
     "POSITION_TIMES",
+    "WEAKEST_CYLINDER",
     "BlockBrake",
     "BrakeEquipment",
     "DiscBrake",
@@ -281,13 +282,31 @@ class Distributor(Component):
                 valid=f"> {show(self.empty_mass, 'kg')} (empty_mass)",
             )
         if self.load_control != "none" and self.max_pressure_empty > self.max_pressure:
-            raise FieldError(
-                "max_pressure_empty must not exceed max_pressure "
-                f"({show(self.max_pressure, 'Pa')})",
-                key="max_pressure_empty",
-                valid=f"> 0 Pa and ≤ {show(self.max_pressure, 'Pa')} (max_pressure)",
-            )
+            raise _empty_above_loaded(self.max_pressure, self.max_pressure_empty)
         return self
+
+
+WEAKEST_CYLINDER = 0.5e5
+"""[Pa] A maximum cylinder pressure below this (0.5 bar, against the usual 3.8 bar) is
+pointed out: a pressure written without a unit is read in Pa."""
+
+
+def _empty_above_loaded(loaded: float, empty: float) -> FieldError:
+    """The error of a load control whose ``max_pressure_empty`` exceeds ``max_pressure``
+    [Pa]. It is blamed on whichever of the two the file being read wrote (the other may be
+    inherited through ``extends``), on ``max_pressure`` first when that is too low for any
+    brake, as a pressure written without its unit is (3.8 is 3.8 Pa)."""
+    top = show(1.0e6, "Pa")  # the upper bound of both fields
+    on_empty = ("max_pressure_empty", f"> 0 Pa and ≤ {show(loaded, 'Pa')} (max_pressure)")
+    on_loaded = ("max_pressure", f"≥ {show(empty, 'Pa')} (max_pressure_empty) and ≤ {top}")
+    message = (
+        f"max_pressure_empty ({show(empty, 'Pa')}) must not exceed max_pressure "
+        f"({show(loaded, 'Pa')})"
+    )
+    if loaded >= WEAKEST_CYLINDER:
+        return FieldError(message, key=on_empty[0], valid=on_empty[1], alternatives=(on_loaded,))
+    message += f': a pressure written without a unit is read in Pa (write "{loaded:g} bar")'
+    return FieldError(message, key=on_loaded[0], valid=on_loaded[1], alternatives=(on_empty,))
 
 
 MAX_CURVE_POINTS = 8

@@ -380,3 +380,52 @@ def test_an_adhesion_fluctuation_faster_than_the_wsp_is_refused():
     with pytest.raises(ScenarioError) as info:
         parse_scenario(text, file="fast.toml")
     assert info.value.valid == "1 … 10000 m"
+
+
+LOAD_CONTROL_CASES = {
+    "pressure without its unit": (
+        "max_pressure = 3.8",
+        "vehicles.x.distributor.max_pressure",
+        3.8,
+        "max_pressure_empty (220000 Pa = 2.2 bar) must not exceed max_pressure (3.8 Pa = "
+        '3.8e-05 bar): a pressure written without a unit is read in Pa (write "3.8 bar")',
+        "≥ 220000 Pa = 2.2 bar (max_pressure_empty) and ≤ 1e+06 Pa = 10 bar",
+    ),
+    "pressure below the inherited empty one": (
+        'max_pressure = "2 bar"',
+        "vehicles.x.distributor.max_pressure",
+        "2 bar",
+        "max_pressure_empty (220000 Pa = 2.2 bar) must not exceed max_pressure (200000 Pa = 2 bar)",
+        "≥ 220000 Pa = 2.2 bar (max_pressure_empty) and ≤ 1e+06 Pa = 10 bar",
+    ),
+    "both written, the pressure without its unit": (
+        'max_pressure = 3.8\nmax_pressure_empty = "2.2 bar"',
+        "vehicles.x.distributor.max_pressure",
+        3.8,
+        "max_pressure_empty (220000 Pa = 2.2 bar) must not exceed max_pressure (3.8 Pa = "
+        '3.8e-05 bar): a pressure written without a unit is read in Pa (write "3.8 bar")',
+        "≥ 220000 Pa = 2.2 bar (max_pressure_empty) and ≤ 1e+06 Pa = 10 bar",
+    ),
+    "both written, the empty pressure too high": (
+        'max_pressure = "3 bar"\nmax_pressure_empty = "3.5 bar"',
+        "vehicles.x.distributor.max_pressure_empty",
+        "3.5 bar",
+        "max_pressure_empty (350000 Pa = 3.5 bar) must not exceed max_pressure (300000 Pa = 3 bar)",
+        "> 0 Pa and ≤ 300000 Pa = 3 bar (max_pressure)",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", LOAD_CONTROL_CASES)
+def test_a_load_control_error_is_blamed_on_the_users_table(case: str) -> None:
+    """A wagon extending the library's with ``max_pressure = 3.8`` (3.8 Pa): the inherited
+    max_pressure_empty of 2.2 bar then exceeds it, and the message named the packaged
+    library's max_pressure_empty (got '2.2 bar') instead of the user's max_pressure, without
+    the "write 3.8 bar" that the same mistake on a coach is told."""
+    body, field, value, message, valid = LOAD_CONTROL_CASES[case]
+    text = vehicle("wagon-4axle-block", f"[vehicles.x.distributor]\n{body}")
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="wagon.toml")
+    error = info.value
+    assert (error.file, error.field, error.value) == ("wagon.toml", field, value)
+    assert (error.message, error.valid) == (message, valid)
