@@ -25,7 +25,8 @@ class ScenarioError(BrakewaveError, ValueError):
     message : str
         What is wrong, in words.
     file : str, optional
-        The file the value came from (``None`` for objects built in Python).
+        The file the value came from; for objects built in Python, the call
+        (``"Vehicle(...)"``, ``"scenario 'x', updated()"``) or ``None``.
     field : str, optional
         Dotted path of the offending field, e.g. ``train[2].mass``.
     value : object, optional

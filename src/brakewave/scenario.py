@@ -275,9 +275,11 @@ class Scenario(Component):
     def _check(self) -> Scenario:
         n = self.train.n_vehicles
         if self.brake_command.position > n:
-            raise ValueError(
-                f"brake_command.position {self.brake_command.position} is outside the train "
-                f"(1 … {n})"
+            raise FieldError(
+                f"the driver's brake valve is outside the train of {n} "
+                f"vehicle{'s' if n > 1 else ''}",
+                key=("brake_command", "position"),
+                valid=f"an integer 1 … {n}",
             )
         return self
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pydantic import Field, model_validator
 
 from brakewave.components import Coupling, Vehicle
-from brakewave.components.base import Component
+from brakewave.components.base import Component, FieldError
 
 __all__ = ["Train"]
 
@@ -48,10 +48,14 @@ class Train(Component):
 
     @model_validator(mode="after")
     def _check(self) -> Train:
-        if len(self.couplings) != len(self.vehicles) - 1:
-            raise ValueError(
-                f"a train of {len(self.vehicles)} vehicles needs {len(self.vehicles) - 1} "
-                f"couplings, got {len(self.couplings)}"
+        n = len(self.vehicles)
+        if len(self.couplings) != n - 1:
+            vehicles = f"{n} vehicle{'s' if n > 1 else ''}"
+            raise FieldError(
+                f"a train of {vehicles} needs {n - 1} couplings, one between each two vehicles, "
+                f"and has {len(self.couplings)}",
+                key="couplings",
+                valid=f"{n - 1} couplings, front to rear",
             )
         return self
 

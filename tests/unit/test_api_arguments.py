@@ -86,10 +86,14 @@ def test_updated_takes_the_train_as_a_file_writes_it():
     assert mixed.initial_speed == base.initial_speed
     with pytest.raises(ScenarioError, match=r"updated\(\), field 'train\[1\]\.vehicle'"):
         base.updated(train=[{"vehicle": "coach-26m-disk"}])
-    with pytest.raises(ScenarioError, match=r"brake_command\.position 5 is outside the train"):
+    with pytest.raises(ScenarioError) as info:
         base.updated(
             train=[{"vehicle": "coach-26m-disc", "count": 2}], brake_command={"position": 5}
         )
+    assert str(info.value) == (
+        "scenario 'coaches-10x30t', updated(), field 'brake_command.position': the driver's "
+        "brake valve is outside the train of 2 vehicles (got 5); valid: an integer 1 … 2"
+    )
 
 
 def test_model_copy_validates_its_update():

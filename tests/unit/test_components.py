@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import pydantic
 import pytest
 
 import brakewave as bw
@@ -18,6 +17,7 @@ from brakewave.components import (
     Track,
     Vehicle,
 )
+from brakewave.errors import ScenarioError
 from brakewave.scenario import BrakeCommand, Scenario, SolverSettings
 from brakewave.train import Train
 
@@ -31,7 +31,8 @@ SIDE = dict(
     energy_absorption=0.6,
 )
 
-Invalid = pydantic.ValidationError
+Invalid = ScenarioError
+"""What building a component with a bad value raises (it raised pydantic's ValidationError)."""
 
 
 def test_validation_errors_are_value_errors():

@@ -102,9 +102,14 @@ class Adhesion(Component):
     @model_validator(mode="after")
     def _one_correlation(self) -> Adhesion:
         if self.correlation_distance is not None and "correlation_time" in self.model_fields_set:
-            raise ValueError(
+            raise FieldError(
                 "give either correlation_time (a fluctuation per vehicle in time) or "
-                "correlation_distance (a fluctuation along the track), not both"
+                "correlation_distance (a fluctuation along the track), not both",
+                key="correlation_time",
+                valid="no correlation_time beside a correlation_distance (remove one of them)",
+                alternatives=(
+                    ("correlation_distance", "none beside a correlation_time (remove one of them)"),
+                ),
             )
         return self
 

@@ -17,10 +17,10 @@ through ``extends``.
 from __future__ import annotations
 
 from types import NoneType
-from typing import Annotated, Any, get_args
+from typing import TYPE_CHECKING, Annotated, Any, get_args
 
 import numpy as np
-from pydantic import BaseModel, BeforeValidator, ConfigDict, model_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, ValidationError, model_validator
 
 from brakewave.units import QuantityType, UnitParseError, si_unit_label, to_si
 
@@ -185,12 +185,31 @@ class Component(BaseModel):
     """Base of all parameter objects: frozen, unknown keys forbidden, defaults validated;
     ``"none"`` for an optional table is ``None``.
 
+    Building one in Python (``Vehicle(mass=-3)``) raises, for a bad value,
+    :class:`~brakewave.errors.ScenarioError` in the words of a file's error, naming the call
+    in place of the file (``Vehicle(...), field 'mass': value out of range (got -3); valid:
+    > 0 kg and ≤ 1e+06 kg (> 0 t and ≤ 1000 t)``), not pydantic's ``ValidationError``.
     ``model_copy(update=...)``, which in pydantic takes its values unchecked, validates them
-    here like a file's table: a bad value raises :class:`~brakewave.errors.ScenarioError`
-    naming the field, the value and the valid range. Assigning to a field says how to make a
+    here like a file's table and raises the same. Assigning to a field says how to make a
     changed copy instead."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+
+    if not TYPE_CHECKING:  # type checkers keep pydantic's signature of each model's fields
+
+        def __init__(self, /, **data: Any) -> None:
+            try:
+                super().__init__(**data)
+            except ValidationError as exc:
+                from brakewave.io._validation import Origin, scenario_error
+
+                origin = Origin(file=f"{type(self).__name__}(...)")
+                raise scenario_error(type(self), data, exc, origin) from None
+
+        # pydantic calls a model's own __init__ from inside every validation (nested tables,
+        # model_validate) unless marked as its own: those keep raising ValidationError, which
+        # the outer validation gathers and a file's loader translates once, naming the file
+        __init__.__pydantic_base_init__ = True
 
     def model_copy(self, *, update: Any = None, deep: bool = False) -> Any:
         """A copy with the fields in ``update`` changed, validated like a file's table (units

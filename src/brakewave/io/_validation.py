@@ -35,6 +35,7 @@ __all__ = [
     "check_keys",
     "did_you_mean",
     "join_path",
+    "scenario_error",
     "valid_range",
     "validate",
 ]
@@ -144,11 +145,26 @@ def validate(
     try:
         return model.model_validate(data)
     except ValidationError as exc:
-        errors = exc.errors()
-        # An unknown key is most often a misspelt one, whose absence gives the other errors.
-        error = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
-        top_keys = [k for k in public_fields(model) if k not in reserved] + list(extra_keys)
-        raise _translate(model, data, error, origin, origins or {}, top_keys) from None
+        raise scenario_error(model, data, exc, origin, origins, extra_keys, reserved) from None
+
+
+def scenario_error(
+    model: type[BaseModel],
+    data: Mapping[str, Any],
+    exc: ValidationError,
+    origin: Origin,
+    origins: Mapping[tuple[str, ...], Origin] | None = None,
+    extra_keys: Sequence[str] = (),
+    reserved: Sequence[str] = (),
+) -> ScenarioError:
+    """The :class:`ScenarioError` of pydantic's ``exc``, raised validating ``data`` as a
+    ``model``: its first error (an unknown key first) in words (arguments: :func:`validate`;
+    :class:`~brakewave.components.base.Component` uses it for the models built in Python)."""
+    errors = exc.errors()
+    # An unknown key is most often a misspelt one, whose absence gives the other errors.
+    error = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    top_keys = [k for k in public_fields(model) if k not in reserved] + list(extra_keys)
+    return _translate(model, data, error, origin, origins or {}, top_keys)
 
 
 def _translate(
@@ -169,7 +185,7 @@ def _translate(
     parts, info, parent = _walk(model, loc)
     where = _origin_of(parts, origins, origin)
     raw = _lookup(data, parts)
-    value = None if raw is _MISSING or isinstance(raw, dict) else raw
+    value = None if raw is _MISSING or isinstance(raw, dict) or _holds_models(raw) else raw
     kind = error["type"]
     if kind == "extra_forbidden":
         allowed = public_fields(parent) if parent is not None else []
@@ -351,14 +367,30 @@ def _origin_of(parts: Path, origins: Mapping[tuple[str, ...], Origin], default: 
 
 
 def _lookup(data: Any, parts: Path) -> Any:
-    """The raw value at ``parts`` in ``data``, or ``_MISSING``."""
+    """The raw value at ``parts`` in ``data``, or ``_MISSING`` (through the fields of the
+    components and the tuples that Python gives where a file writes tables and lists)."""
     for part in parts:
-        in_list = isinstance(part, int) and isinstance(data, list) and part < len(data)
+        if (
+            isinstance(part, str)
+            and isinstance(data, BaseModel)
+            and part in type(data).model_fields
+        ):
+            data = getattr(data, part)
+            continue
+        in_list = isinstance(part, int) and isinstance(data, list | tuple) and part < len(data)
         in_table = isinstance(part, str) and isinstance(data, dict) and part in data
         if not (in_list or in_table):
             return _MISSING
         data = data[part]
     return data
+
+
+def _holds_models(value: Any) -> bool:
+    """True for a component, or a list of them, given in Python: shown by its field path,
+    not its repr of every parameter."""
+    if isinstance(value, list | tuple):
+        return any(_holds_models(item) for item in value)
+    return isinstance(value, BaseModel)
 
 
 def _length_hint(error: Mapping[str, Any], info: FieldInfo | None) -> tuple[str, str]:

@@ -429,3 +429,15 @@ def test_a_load_control_error_is_blamed_on_the_users_table(case: str) -> None:
     error = info.value
     assert (error.file, error.field, error.value) == ("wagon.toml", field, value)
     assert (error.message, error.valid) == (message, valid)
+
+
+def test_both_correlations_name_the_field_and_the_way_out() -> None:
+    """They named the table 'track.adhesion', without the value or a valid part."""
+    text = adhesion().replace(
+        "mean = 0.12\n", 'mean = 0.12\ncorrelation_time = "2 s"\ncorrelation_distance = "50 m"\n'
+    )
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="both.toml")
+    error = info.value
+    assert (error.field, error.value) == ("track.adhesion.correlation_time", "2 s")
+    assert error.valid == "no correlation_time beside a correlation_distance (remove one of them)"

@@ -113,7 +113,13 @@ train = [{{ vehicle = "coach-26m-disc", count = 6 }}]
 @pytest.mark.parametrize(
     ("field", "values", "where", "words"),
     [
-        ("brake_command.position", "[1, 10]", "grid[1].values[2]", "outside the train (1 … 6)"),
+        (
+            "brake_command.position",
+            "[1, 10]",
+            "grid[1].values[2]",
+            "the driver's brake valve is outside the train of 6 vehicles (at "
+            "brake_command.position) in composition 'six' (got 10); valid: an integer 1 … 6",
+        ),
         ("train.vehicles[8].mass", '["30 t"]', "grid[1].field", "index out of range"),
     ],
 )
