@@ -155,16 +155,26 @@ class BrakeCommand(Component):
 
 
 def _check_releases(schedule: list[CommandStep]) -> None:
-    """A release may only lower the brake-pipe reduction: one that leaves more reduction than
-    the pipe has when it comes (:func:`brakewave.physics.commands.pipe_reductions`: a gradual
-    drop may still be on its way) would apply the brake instead."""
+    """A release must follow an application: one before any releases nothing. And it may
+    only lower the brake-pipe reduction: one that leaves more reduction than the pipe has when
+    it comes (:func:`brakewave.physics.commands.pipe_reductions`: a gradual drop may still be
+    on its way) would apply the brake instead."""
     from brakewave.physics.commands import pipe_reductions
 
     reductions = pipe_reductions(schedule)
-    for k, (step, reduction) in enumerate(zip(schedule, reductions, strict=True), start=1):
+    applied = False
+    for k, (step, reduction) in enumerate(zip(schedule, reductions, strict=True)):
+        if step.action == "release" and not applied:
+            raise FieldError(
+                f"step {k + 1} (release at {step.time:g} s) comes before any application, and "
+                "a release before any application releases nothing",
+                key=("schedule", k, "action"),
+                valid="'emergency' or 'service' (a release follows an application)",
+            )
+        applied = True
         if step.action == "release" and step.reduction > reduction:
             raise ValueError(
-                f"step {k} (release at {step.time:g} s) leaves a reduction of "
+                f"step {k + 1} (release at {step.time:g} s) leaves a reduction of "
                 f"{step.reduction / 1e5:g} bar, but the brake pipe is reduced by only "
                 f"{reduction / 1e5:.3g} bar then: a release can only lower the reduction "
                 f"(valid: 0 … {reduction / 1e5:.3g} bar)"

@@ -607,3 +607,21 @@ def test_an_inherited_value_clashing_with_the_users_names_the_users_field(runner
         "= 2.2 bar (max_pressure_empty) and ≤ 1e+06 Pa = 10 bar"
     ]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["w.toml"]  # nothing written
+
+
+def test_a_release_before_any_application_is_a_user_mistake(runner, tmp_path) -> None:
+    """It was accepted: the run braked nothing for 600 s and wrote its results."""
+    (tmp_path / "r.toml").write_text(
+        'name = "r"\ninitial_speed = "100 km/h"\n[brake_command]\nkind = "schedule"\n'
+        '[[brake_command.schedule]]\ntime = 0\naction = "release"\n'
+        '[[train]]\nvehicle = "coach-26m-disc"\ncount = 3\n'
+    )
+    outcome = runner.invoke(app, ["run", "r.toml"])
+    assert outcome.exit_code == 2, outcome.output
+    assert outcome.stdout == "" and "Traceback" not in outcome.output
+    assert outcome.stderr.splitlines() == [
+        "error: r.toml, field 'brake_command.schedule[1].action': step 1 (release at 0 s) comes "
+        "before any application, and a release before any application releases nothing (got "
+        "'release'); valid: 'emergency' or 'service' (a release follows an application)"
+    ]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.toml"]  # nothing written

@@ -441,3 +441,21 @@ def test_both_correlations_name_the_field_and_the_way_out() -> None:
     error = info.value
     assert (error.field, error.value) == ("track.adhesion.correlation_time", "2 s")
     assert error.valid == "no correlation_time beside a correlation_distance (remove one of them)"
+
+
+@pytest.mark.parametrize("reduction", ["", 'reduction = "0.5 bar"\n'])
+def test_a_release_before_any_application_is_refused(reduction: str) -> None:
+    """A schedule whose first step is a release without a reduction was accepted, and the
+    run braked nothing for 600 s (with 0.5 bar left it was refused, naming 'brake_command')."""
+    text = (
+        f'{HEAD}[brake_command]\nkind = "schedule"\n[[brake_command.schedule]]\ntime = "0 s"\n'
+        f'action = "release"\n{reduction}[[brake_command.schedule]]\ntime = "5 s"\n'
+        'action = "service"\nreduction = "1 bar"\n[[train]]\nvehicle = "coach-26m-disc"\n'
+    )
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="release.toml")
+    assert str(info.value) == (
+        "release.toml, field 'brake_command.schedule[1].action': step 1 (release at 0 s) comes "
+        "before any application, and a release before any application releases nothing (got "
+        "'release'); valid: 'emergency' or 'service' (a release follows an application)"
+    )

@@ -96,7 +96,8 @@ def test_a_slow_brake_pipe_drop_does_not_brake():
 
 def test_service_commands_travel_slower_than_emergency():
     """Service wave 180 m/s, emergency 250 m/s (physics.md §1.5)."""
-    scenario = _coaches(BrakeCommand(kind="schedule", schedule=[{"time": 0, "action": "release"}]))
+    step = {"time": 0, "action": "service", "reduction": "1 bar"}  # (a release first is refused)
+    scenario = _coaches(BrakeCommand(kind="schedule", schedule=[step]))
     emergency = command_delays(scenario)
     service = command_delays(scenario, scenario.brake_command.service_propagation_speed)
     assert_allclose(service, emergency * 250.0 / 180.0, rtol=1e-12)
