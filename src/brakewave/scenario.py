@@ -53,9 +53,11 @@ class CommandStep(Component):
     def _check(self) -> CommandStep:
         given = self.model_fields_set
         if self.action == "service" and "reduction" not in given:
-            raise ValueError(
-                f"the 'service' step at {self.time:g} s needs its brake-pipe 'reduction' "
-                "(valid: 0 … 5 bar; 0.4–1.5 bar is usual, physics.md §1.1; 1.5 bar = full service)"
+            raise FieldError(
+                f"the 'service' step at {self.time:g} s needs its brake-pipe 'reduction'",
+                key="reduction",
+                valid="0 … 500000 Pa (0 … 5 bar); 0.4–1.5 bar is usual, 1.5 bar = full service "
+                "(physics.md §1.1)",
             )
         # by value, not by presence: a saved scenario (provenance, a study's variants) holds
         # every field with its default, which must read back
@@ -63,12 +65,32 @@ class CommandStep(Component):
         idle = {"reduction": 0.0, "rate": None}
         extra = [name for name in unused.get(self.action, ()) if getattr(self, name) != idle[name]]
         if extra:
-            raise ValueError(
+            why, valid = _UNUSED[self.action]
+            raise FieldError(
                 f"the '{self.action}' step at {self.time:g} s does not use "
-                f"{' or '.join(repr(e) for e in extra)} (an emergency vents the brake pipe; a "
-                "release sets the reduction that remains): remove it"
+                f"{' or '.join(repr(e) for e in extra)} ({why}): remove it",
+                key=extra[0],
+                valid=valid[extra[0]],
             )
         return self
+
+
+_UNUSED = {
+    "emergency": (
+        "an emergency vents the brake pipe completely",
+        {
+            "reduction": "0, or no reduction (an 'emergency' step takes none: 'service' and "
+            "'release' steps do)",
+            "rate": "no rate (an 'emergency' step takes none: 'service' steps do, > 0 Pa/s)",
+        },
+    ),
+    "release": (
+        "a rate is how fast a service step draws the brake pipe down; a release sets the "
+        "reduction that remains",
+        {"rate": "no rate (a 'release' step takes none: 'service' steps do, > 0 Pa/s)"},
+    ),
+}
+"""Why an action does not use a step's field, and the valid value of each such field."""
 
 
 class BrakeCommand(Component):
@@ -131,11 +153,19 @@ class BrakeCommand(Component):
     @model_validator(mode="after")
     def _check(self) -> BrakeCommand:
         if self.kind == "schedule" and not self.schedule:
-            raise ValueError(
-                "a 'schedule' command needs at least one [[brake_command.schedule]] step"
+            raise FieldError(
+                "a 'schedule' command needs at least one [[brake_command.schedule]] step",
+                key="schedule",
+                valid="at least one [[brake_command.schedule]] table with 'time' and 'action' "
+                "(or kind = 'emergency' without steps)",
             )
         if self.kind == "emergency" and self.schedule:
-            raise ValueError("steps are given but kind is 'emergency'; set kind = 'schedule'")
+            default = "" if "kind" in self.model_fields_set else " (the default)"
+            raise FieldError(
+                f"steps are given but kind is 'emergency'{default}; set kind = 'schedule'",
+                key="kind",
+                valid="'schedule' with [[brake_command.schedule]] steps ('emergency' takes none)",
+            )
         times = [step.time for step in self.schedule]
         if times != sorted(times):
             listed = ", ".join(f"{t:g}" for t in times)
@@ -173,11 +203,12 @@ def _check_releases(schedule: list[CommandStep]) -> None:
             )
         applied = True
         if step.action == "release" and step.reduction > reduction:
-            raise ValueError(
+            raise FieldError(
                 f"step {k + 1} (release at {step.time:g} s) leaves a reduction of "
                 f"{step.reduction / 1e5:g} bar, but the brake pipe is reduced by only "
-                f"{reduction / 1e5:.3g} bar then: a release can only lower the reduction "
-                f"(valid: 0 … {reduction / 1e5:.3g} bar)"
+                f"{reduction / 1e5:.3g} bar then: a release can only lower the reduction",
+                key=("schedule", k, "reduction"),
+                valid=f"0 … {reduction:.6g} Pa (0 … {reduction / 1e5:.3g} bar)",
             )
 
 

@@ -459,3 +459,85 @@ def test_a_release_before_any_application_is_refused(reduction: str) -> None:
         "before any application, and a release before any application releases nothing (got "
         "'release'); valid: 'emergency' or 'service' (a release follows an application)"
     )
+
+
+def command(body: str) -> str:
+    return f'{HEAD}[brake_command]\n{body}\n[[train]]\nvehicle = "coach-26m-disc"\n'
+
+
+SERVICE = 'time = "0 s"\naction = "service"\nreduction = "0.4 bar"\n'
+
+
+def second_step(body: str) -> str:
+    """A schedule of a 0.4 bar service step at 0 s and the step ``body`` at 5 s."""
+    steps = f'[[brake_command.schedule]]\n{SERVICE}[[brake_command.schedule]]\ntime = "5 s"\n'
+    return command(f'kind = "schedule"\n{steps}{body}')
+
+
+COMMAND_CASES = {
+    "rate on a release": (
+        second_step('action = "release"\nrate = "0.1 bar/s"'),
+        "brake_command.schedule[2].rate",
+        "the 'release' step at 5 s does not use 'rate' (a rate is how fast a service step "
+        "draws the brake pipe down; a release sets the reduction that remains): remove it",
+        "0.1 bar/s",
+        "no rate (a 'release' step takes none: 'service' steps do, > 0 Pa/s)",
+    ),
+    "reduction on an emergency": (
+        second_step('action = "emergency"\nreduction = "1 bar"'),
+        "brake_command.schedule[2].reduction",
+        "the 'emergency' step at 5 s does not use 'reduction' (an emergency vents the brake "
+        "pipe completely): remove it",
+        "1 bar",
+        "0, or no reduction (an 'emergency' step takes none: 'service' and 'release' steps do)",
+    ),
+    "service without its reduction": (
+        second_step('action = "service"'),
+        "brake_command.schedule[2].reduction",
+        "the 'service' step at 5 s needs its brake-pipe 'reduction'",
+        None,
+        "0 … 500000 Pa (0 … 5 bar); 0.4–1.5 bar is usual, 1.5 bar = full service (physics.md §1.1)",
+    ),
+    "schedule without steps": (
+        command('kind = "schedule"'),
+        "brake_command.schedule",
+        "a 'schedule' command needs at least one [[brake_command.schedule]] step",
+        None,
+        "at least one [[brake_command.schedule]] table with 'time' and 'action' (or kind = "
+        "'emergency' without steps)",
+    ),
+    "steps of an emergency": (
+        command(f'kind = "emergency"\n[[brake_command.schedule]]\n{SERVICE}'),
+        "brake_command.kind",
+        "steps are given but kind is 'emergency'; set kind = 'schedule'",
+        "emergency",
+        "'schedule' with [[brake_command.schedule]] steps ('emergency' takes none)",
+    ),
+    "steps of the default emergency": (
+        command(f"position = 1\n[[brake_command.schedule]]\n{SERVICE}"),
+        "brake_command.kind",
+        "steps are given but kind is 'emergency' (the default); set kind = 'schedule'",
+        None,
+        "'schedule' with [[brake_command.schedule]] steps ('emergency' takes none)",
+    ),
+    "a release leaving more than the pipe has": (
+        second_step('action = "release"\nreduction = "0.5 bar"'),
+        "brake_command.schedule[2].reduction",
+        "step 2 (release at 5 s) leaves a reduction of 0.5 bar, but the brake pipe is reduced "
+        "by only 0.4 bar then: a release can only lower the reduction",
+        "0.5 bar",
+        "0 … 40000 Pa (0 … 0.4 bar)",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", COMMAND_CASES)
+def test_brake_command_mistakes_name_the_field_and_its_valid_values(case: str) -> None:
+    """They named the step or the command ('brake_command.schedule[1]', 'brake_command'), put
+    the valid range in the message or gave none, and a rate on a release was told that "an
+    emergency vents the brake pipe"."""
+    text, field, message, value, valid = COMMAND_CASES[case]
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(text, file="cmd.toml")
+    error = info.value
+    assert (error.field, error.message, error.value, error.valid) == (field, message, value, valid)
