@@ -179,8 +179,8 @@ class WheelSlideProtection(Component):
     def _band(self) -> WheelSlideProtection:
         if self.control == "cycle" and not self.utilisation > 0.5:
             raise FieldError(
-                f"with control = 'cycle' the force runs between 2·utilisation − 1 and 1 of the "
-                f"adhesion, so utilisation must exceed 0.5 (got {self.utilisation:g})",
+                "with control = 'cycle' the force runs between 2·utilisation − 1 and 1 of the "
+                "adhesion, so utilisation must exceed 0.5",
                 key="utilisation",
                 valid="> 0.5 … 1 (or control = 'lag')",
             )

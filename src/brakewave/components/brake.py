@@ -74,7 +74,7 @@ class FillingTable(Component):
         _check_table(self.time, self.pressure_fraction, "time", "pressure_fraction", "s")
         if self.time[0] != 0.0:
             raise FieldError(
-                f"the first time of a filling table must be 0 s (got {self.time[0]:g} s)",
+                "the first time of a filling table must be 0 s",
                 key=("time", 0),
                 valid="0 s",
             )

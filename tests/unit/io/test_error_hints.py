@@ -541,3 +541,26 @@ def test_brake_command_mistakes_name_the_field_and_its_valid_values(case: str) -
         parse_scenario(text, file="cmd.toml")
     error = info.value
     assert (error.field, error.message, error.value, error.valid) == (field, message, value, valid)
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        (
+            "[vehicles.x.wsp]\nutilisation = 0.4",
+            "case.toml, field 'vehicles.x.wsp.utilisation': with control = 'cycle' the force runs "
+            "between 2·utilisation − 1 and 1 of the adhesion, so utilisation must exceed 0.5 "
+            "(got 0.4); valid: > 0.5 … 1 (or control = 'lag')",
+        ),
+        (
+            '[vehicles.x.distributor.table]\ntime = ["0.1 s", "4 s"]\npressure_fraction = [0, 1]',
+            "case.toml, field 'vehicles.x.distributor.table.time[1]': the first time of a filling "
+            "table must be 0 s (got '0.1 s'); valid: 0 s",
+        ),
+    ],
+)
+def test_the_value_is_given_once(body: str, message: str) -> None:
+    """The message said "(got 0.4) (got 0.4)": the check's own words and the format's."""
+    with pytest.raises(ScenarioError) as info:
+        parse_scenario(vehicle("coach-26m-disc", body), file="case.toml")
+    assert str(info.value) == message
