@@ -14,6 +14,7 @@ The core never converts.
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from functools import lru_cache
@@ -61,7 +62,9 @@ def to_si(value: object, unit: str) -> float:
     Raises
     ------
     UnitParseError
-        If the string cannot be parsed or has the wrong dimension.
+        If the string cannot be parsed, has the wrong dimension, or is a bare number where a
+        unit is expected (``"250"`` for a speed: write ``"250 km/h"``, or the number 250 for
+        250 m/s).
     """
     if isinstance(value, bool):
         raise UnitParseError(f"expected a quantity in {si_unit_label(unit)}, got a boolean")
@@ -69,8 +72,14 @@ def to_si(value: object, unit: str) -> float:
         return float(value)
     if not isinstance(value, str):
         raise UnitParseError(f"expected a number or a string with a unit ({si_unit_label(unit)})")
-    registry = _registry()
     text = value.strip().replace("‰", " permille")
+    if unit and _is_number(text):  # pint reads it as a dimensionless number
+        example = f"{text} {_EXAMPLE_UNITS.get(unit, unit)}"
+        raise UnitParseError(
+            f"no unit given: write the value with its unit, e.g. {example!r} (a plain "
+            f"number, without quotes, is read in {unit})"
+        )
+    registry = _registry()
     try:
         quantity = registry.Quantity(text)
     except Exception as exc:  # pint raises several unrelated types for bad strings
@@ -85,6 +94,27 @@ def to_si(value: object, unit: str) -> float:
             f"{value!r} has the wrong dimension: expected a quantity convertible to "
             f"{si_unit_label(unit)}"
         ) from None
+
+
+_EXAMPLE_UNITS = {
+    "m/s": "km/h",
+    "Pa": "bar",
+    "kg": "t",
+    "N": "kN",
+    "N/m": "MN/m",
+    "N*s/m": "kN*s/m",
+    "Pa/s": "bar/s",
+}
+"""The unit of the example in the message of a string without a unit, by SI unit (the SI
+unit itself where it is the usual one: m, s)."""
+
+
+def _is_number(text: str) -> bool:
+    """True if ``text`` is a plain, finite number (``"250"``, ``"3.8e5"``)."""
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False
 
 
 _AMBIGUOUS_TON = re.compile(r"(?:kilo|mega|giga)?tons?(?:_force)?")

@@ -139,3 +139,14 @@ def test_valid_components_are_built_as_before() -> None:
     assert scenario.initial_speed == pytest.approx(100 / 3.6)
     assert scenario.model_copy(update={"seed": 3}).seed == 3
     assert Vehicle(mass="30 t").mass == 30e3
+
+
+def test_a_speed_without_its_unit_is_told_so() -> None:
+    """``updated(initial_speed="250")`` said "'250' has the wrong dimension"."""
+    with pytest.raises(ScenarioError) as info:
+        bw.load_scenario("coaches-10x30t").updated(initial_speed="250")
+    assert str(info.value) == (
+        "scenario 'coaches-10x30t', updated(), field 'initial_speed': no unit given: write the "
+        "value with its unit, e.g. '250 km/h' (a plain number, without quotes, is read in m/s) "
+        "(got '250'); valid: > 0 m/s and ≤ 150 m/s (> 0 km/h and ≤ 540 km/h)"
+    )

@@ -101,3 +101,28 @@ def test_tonnes_and_an_explicit_short_ton_are_read():
     assert to_si("60 t", "kg") == to_si("60 tonne", "kg") == to_si("60 metric_ton", "kg") == 6e4
     assert to_si("1 short_ton", "kg") == pytest.approx(907.18474)
     assert to_si("3 tf", "N") == pytest.approx(3 * 9806.65)
+
+
+@pytest.mark.parametrize(
+    ("text", "unit", "example"),
+    [
+        ("250", "m/s", "250 km/h"),
+        ("3.8", "Pa", "3.8 bar"),
+        (" 30 ", "kg", "30 t"),
+        ("12.5", "m", "12.5 m"),
+        ("0.01", "Pa/s", "0.01 bar/s"),
+    ],
+)
+def test_a_number_in_a_string_is_told_its_unit(text, unit, example):
+    """'250' for a speed said "'250' has the wrong dimension": pint reads it as a number
+    without a dimension. The message says that the unit is missing and how to write it."""
+    with pytest.raises(UnitParseError) as info:
+        to_si(text, unit)
+    assert str(info.value) == (
+        f"no unit given: write the value with its unit, e.g. {example!r} (a plain number, "
+        f"without quotes, is read in {unit})"
+    )
+
+
+def test_a_fraction_in_a_string_needs_no_unit():
+    assert to_si("0.35", "") == 0.35
