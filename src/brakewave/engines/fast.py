@@ -63,12 +63,10 @@ from brakewave.numerics.dopri import (
 )
 from brakewave.physics.coupling import coupling_force
 from brakewave.physics.motion import (
-    GRAVITY,
     PASSES_FROM,
     SECTION_WIDTH,
     V_ADH_SECTION,
     V_ADH_SECTIONS,
-    V_MASS,
     V_OFFSET,
     V_WSP_UTIL,
     evaluate_forces,
@@ -261,14 +259,14 @@ def _releasing(n, stuck, out, veh):
     return False
 
 
-@kernel
+@kernel(inline="always")
 def _count_slides(n, y, out, veh, sliding, slides):
     """Count each vehicle's slides at the point (t, y) an accepted step or an event reached,
     with ``out`` its forces: a slide begins where :func:`sliding_now` turns true. Nothing
     without WSP states."""
     if y.shape[0] > 4 * n + 2:
         for i in range(n):
-            now = sliding_now(i, n, y, out[4][i] / (veh[i, V_MASS] * GRAVITY), out[5][i], veh)
+            now = sliding_now(i, n, y, out[4][i], out[5][i], veh)
             if now and not sliding[i]:
                 slides[i] += 1
             sliding[i] = now
@@ -463,7 +461,8 @@ def _integrate_source(
             fresh = False
         if moved:
             _end_step_peaks(t, n, y, out, peaks)
-            _count_slides(n, y, out, veh, sliding, slides)
+            if SLIDES:  # (pruned from the seed model's copy, which has no WSP)
+                _count_slides(n, y, out, veh, sliding, slides)
             if _release_held(n, stuck, direction, out, veh):
                 fresh = True
                 continue
@@ -592,6 +591,10 @@ def _integrate_source(
     )  # fmt: skip
 
 
+SLIDES = True
+"""False in the copy for trains without equipment beyond the seed model, which have no WSP:
+the call that counts the slides at every step is compiled out (it cost the founding case
+2–4 %, measured pairwise)."""
 LONG_TRAIN = False
 """In the copies of the driver for long trains True: the stages take the right-hand side's
 SIMD passes (:func:`brakewave.physics.motion.rhs_passes`, from
@@ -610,7 +613,11 @@ _attempt_seed = kernel(inline="always")(
 )
 integrate_seed = kernel(
     specialised(
-        _integrate_source, "integrate_seed", _attempt=_attempt_seed, train_rhs=train_rhs_seed
+        _integrate_source,
+        "integrate_seed",
+        _attempt=_attempt_seed,
+        train_rhs=train_rhs_seed,
+        SLIDES=False,
     )
 )
 """The driver for shorter trains none of whose vehicles has brake equipment beyond the seed

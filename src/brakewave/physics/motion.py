@@ -308,28 +308,32 @@ def rhs_passes(
 
 
 @kernel(inline="always")
-def sliding_now(i, n, y, used, available, veh):
-    """Whether vehicle i's wheels slide at the state ``y``, with ``used`` the adhesion its
-    friction brake uses, F/(m g), and ``available`` its μ_i [-] there: with the
-    dump-and-reapply WSP while its valves dump (mode s_i > 0), with the lagged one while its
-    brake is held at the available adhesion itself (the WSP still adapting to a drop). False
-    for a vehicle without WSP. The engines count a slide where this turns true at an
-    accepted step (:attr:`brakewave.engines.common.RawSolution.slides`)."""
-    if veh[i, V_WSP_UTIL] <= 0.0:
+def sliding_now(i, n, y, force, available, veh):
+    """Whether vehicle i's wheels slide at the state ``y`` (of a train with WSP states), with
+    ``force`` its friction brake's force F [N] and ``available`` its μ_i [-] there: with the
+    dump-and-reapply WSP while its valves dump (mode s_i > 0; the mode of any other vehicle
+    stays at its initial −1), with the lagged one while its brake is held at the available
+    adhesion itself, F ≥ μ_i m_i g (the WSP still adapting to a drop). False for a vehicle
+    without WSP. The engines count a slide where this turns true at an accepted step
+    (:attr:`brakewave.engines.common.RawSolution.slides`); the dumps are tested first, with
+    one comparison, as the fast engine does this at every step."""
+    if y[5 * n + 2 + i] > 0.0:
+        return True
+    if veh[i, V_WSP_CYCLE] > 0.0 or veh[i, V_WSP_UTIL] <= 0.0:
         return False
-    if veh[i, V_WSP_CYCLE] > 0.0:
-        return y[5 * n + 2 + i] > 0.0
-    return used > 0.0 and used >= available * (1.0 - 1e-9)
+    return force > 0.0 and force >= available * veh[i, V_MASS] * GRAVITY * (1.0 - 1e-9)
 
 
 @kernel
 def sliding_rows(y_rows, used, available, n, veh):
     """:func:`sliding_now` of every vehicle (columns) at every state of ``y_rows`` (rows),
-    with the adhesion ``used`` and ``available`` there (arrays of :func:`evaluate_samples`)."""
+    with the adhesion ``used`` [-] and ``available`` there (arrays of
+    :func:`evaluate_samples`)."""
     now = np.zeros(used.shape, np.bool_)
     for k in range(used.shape[0]):
         for i in range(n):
-            now[k, i] = sliding_now(i, n, y_rows[k], used[k, i], available[k, i], veh)
+            force = used[k, i] * (veh[i, V_MASS] * GRAVITY)
+            now[k, i] = sliding_now(i, n, y_rows[k], force, available[k, i], veh)
     return now
 
 
