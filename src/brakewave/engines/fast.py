@@ -259,17 +259,18 @@ def _releasing(n, stuck, out, veh):
     return False
 
 
-@kernel(inline="always")
+@kernel
 def _count_slides(n, y, out, veh, sliding, slides):
-    """Count each vehicle's slides at the point (t, y) an accepted step or an event reached,
-    with ``out`` its forces: a slide begins where :func:`sliding_now` turns true. Nothing
-    without WSP states."""
-    if y.shape[0] > 4 * n + 2:
-        for i in range(n):
-            now = sliding_now(i, n, y, out[4][i], out[5][i], veh)
-            if now and not sliding[i]:
-                slides[i] += 1
-            sliding[i] = now
+    """Count each vehicle's slides at the point (t, y) an accepted step or an event reached
+    (of a train with WSP states), with ``out`` its forces: a slide begins where
+    :func:`sliding_now` turns true. A call of its own, made only for a train with WSP states:
+    inlined, or called for every train, it cost the founding case on the driver with all the
+    equipment 10 % and 2 % (pairwise)."""
+    for i in range(n):
+        now = sliding_now(i, n, y, out[4][i], out[5][i], veh)
+        if now and not sliding[i]:
+            slides[i] += 1
+        sliding[i] = now
 
 
 @kernel
@@ -428,6 +429,7 @@ def _integrate_source(
     stop_time = np.full(n, np.nan)
     slides = np.zeros(n, np.int64)
     sliding = np.zeros(n, np.bool_)
+    wsp_states = m > 4 * n + 2
     times = np.empty(capacity)  # uninitialised: only the rows written are touched
     states = np.empty((capacity, m))
     stucks = np.empty((capacity, n), np.int64)
@@ -461,7 +463,7 @@ def _integrate_source(
             fresh = False
         if moved:
             _end_step_peaks(t, n, y, out, peaks)
-            if SLIDES:  # (pruned from the seed model's copy, which has no WSP)
+            if SLIDES and wsp_states:  # (SLIDES: False in the seed model's copy, no WSP)
                 _count_slides(n, y, out, veh, sliding, slides)
             if _release_held(n, stuck, direction, out, veh):
                 fresh = True
@@ -593,8 +595,9 @@ def _integrate_source(
 
 SLIDES = True
 """False in the copy for trains without equipment beyond the seed model, which have no WSP:
-the call that counts the slides at every step is compiled out (it cost the founding case
-2–4 %, measured pairwise)."""
+the branch that counts the slides at every step is compiled out (the founding case took
+1.02–1.04 of the time with it, pairwise; the copy with all the equipment takes 1.018, the
+WSP case 1.013, against the code before the slides were counted)."""
 LONG_TRAIN = False
 """In the copies of the driver for long trains True: the stages take the right-hand side's
 SIMD passes (:func:`brakewave.physics.motion.rhs_passes`, from
