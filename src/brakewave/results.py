@@ -44,6 +44,7 @@ COLUMN_UNITS = {
     "speed": "m/s",
     "acceleration": "m/s²",
     "brake_cylinder_pressure": "Pa",
+    "brake_pipe_pressure": "Pa",
     "brake_force": "N",
     "adhesion_used": "-",
     "adhesion_available": "-",
@@ -91,6 +92,12 @@ class Result:
         Distance covered [m], speed [m/s] and acceleration [m/s²] of each vehicle.
     brake_cylinder_pressure, brake_force : ndarray, shape (nt, n)
         Relative cylinder pressure [Pa] and retarding brake force (magnitude) [N].
+    brake_pipe_pressure : ndarray, shape (nt, n)
+        Relative brake-pipe pressure at each vehicle [Pa], as its distributor sees the
+        command: the 5 bar running pressure less the driver's reduction, reaching the
+        vehicle after the wave's delay; 0 once an emergency has vented the pipe
+        (:func:`brakewave.physics.commands.brake_pipe_pressure`: a pure delay, not a fluid
+        model of the pipe).
     coupling_force, coupling_deflection : ndarray, shape (nt, n − 1)
         Force [N] and deflection [m] of each coupling, positive in compression.
     adhesion_used : ndarray, shape (nt, n)
@@ -120,6 +127,7 @@ class Result:
     speed: np.ndarray
     acceleration: np.ndarray
     brake_cylinder_pressure: np.ndarray
+    brake_pipe_pressure: np.ndarray
     brake_force: np.ndarray
     coupling_force: np.ndarray
     coupling_deflection: np.ndarray
@@ -267,7 +275,8 @@ class Result:
         DataFrame
             ``"vehicles"``: columns ``time`` [s], ``vehicle`` [-] (1 = front), ``position``
             [m], ``speed`` [m/s], ``acceleration`` [m/s²], ``brake_cylinder_pressure`` [Pa],
-            ``brake_force`` [N], ``adhesion_used`` [-] and ``adhesion_available`` [-].
+            ``brake_pipe_pressure`` [Pa], ``brake_force`` [N], ``adhesion_used`` [-] and
+            ``adhesion_available`` [-].
             ``"couplings"``: ``time`` [s], ``coupling`` [-] (1 = front), ``coupling_force``
             [N] and ``coupling_deflection`` [m], positive in compression. The names are those
             of the attributes (and of ``vehicles.csv``, ``couplings.csv``); the units are not
@@ -287,6 +296,7 @@ class Result:
                 "speed": self.speed,
                 "acceleration": self.acceleration,
                 "brake_cylinder_pressure": self.brake_cylinder_pressure,
+                "brake_pipe_pressure": self.brake_pipe_pressure,
                 "brake_force": self.brake_force,
                 "adhesion_used": self.adhesion_used,
                 "adhesion_available": self.adhesion_available,

@@ -10,16 +10,17 @@ from os import PathLike
 
 import numpy as np
 
-from brakewave.assembly import Problem, assemble, decide_track_brakes
+from brakewave.assembly import Problem, assemble, command_delays, decide_track_brakes
 from brakewave.engines import RawSolution, get_engine
 from brakewave.engines.common import STATUS
 from brakewave.errors import IntegrationError, ScenarioError
 from brakewave.io import load_scenario
 from brakewave.metrics import compute_metrics
 from brakewave.numerics.compile import announce_compiling
+from brakewave.physics.commands import brake_pipe_pressure
 from brakewave.physics.motion import evaluate_samples, vehicle_positions
 from brakewave.results import Result, SolverStats, provenance
-from brakewave.scenario import Scenario
+from brakewave.scenario import CommandStep, Scenario
 
 __all__ = ["integrate", "kernels_for", "simulate"]
 
@@ -163,6 +164,18 @@ def _component_name(index: int, n: int) -> str:
     return f"vehicle {index - 5 * n - 1} (WSP valve mode)"
 
 
+def _pipe_pressure(scenario: Scenario, times: np.ndarray) -> np.ndarray:
+    """The brake-pipe pressure at every vehicle and output time
+    (:func:`brakewave.physics.commands.brake_pipe_pressure`)."""
+    command = scenario.brake_command
+    steps = command.schedule
+    if command.kind == "emergency":
+        steps = [CommandStep(time=command.start_time, action="emergency")]
+    emergency = command_delays(scenario)
+    service = command_delays(scenario, command.service_propagation_speed)
+    return brake_pipe_pressure(times, steps, emergency, service)
+
+
 def _build_result(
     scenario: Scenario, problem: Problem, raw: RawSolution, engine: str, wall: float
 ) -> Result:
@@ -191,6 +204,7 @@ def _build_result(
         speed=raw.y[:, n : 2 * n],
         acceleration=acceleration,
         brake_cylinder_pressure=pressure,
+        brake_pipe_pressure=_pipe_pressure(scenario, raw.t),
         brake_force=brake,
         coupling_force=coupling,
         coupling_deflection=deflection,

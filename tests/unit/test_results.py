@@ -47,7 +47,7 @@ def test_array_shapes(result):
 def test_vehicles_dataframe(result):
     df = result.to_dataframe()
     nt = result.time.size
-    assert df.shape == (nt * 3, 9)
+    assert df.shape == (nt * 3, 10)
     assert list(df.columns) == [
         "time",
         "vehicle",
@@ -55,6 +55,7 @@ def test_vehicles_dataframe(result):
         "speed",
         "acceleration",
         "brake_cylinder_pressure",
+        "brake_pipe_pressure",
         "brake_force",
         "adhesion_used",
         "adhesion_available",

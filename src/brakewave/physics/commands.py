@@ -31,7 +31,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Rates", "Target", "pipe_reductions", "pressure_path", "service_target"]
+__all__ = [
+    "RUNNING_PRESSURE",
+    "Rates",
+    "Target",
+    "brake_pipe_pressure",
+    "pipe_course",
+    "pipe_reductions",
+    "pressure_path",
+    "service_target",
+]
 
 
 @dataclass(frozen=True)
@@ -71,25 +80,79 @@ class Target:
         return self.start, self.ramp, cap, self.time, max(self.time, self.onset)
 
 
-def pipe_reductions(steps) -> list[float]:
-    """The brake-pipe reduction [Pa] at the driver's valve when each step of a schedule comes,
-    before it acts (inf once an emergency has vented the pipe): a service step with a
+RUNNING_PRESSURE = 5.0e5
+"""[Pa] The brake pipe's running (release) pressure, 5.0 bar (UIC 541-03, physics.md §1.1 [C])."""
+
+
+def _along(segment: tuple[float, float, float, float], t):
+    """The reduction [Pa] of a segment (t0, r0, rate, r1) of :func:`pipe_course` at time
+    ``t`` ≥ t0 (a float or an array)."""
+    t0, r0, rate, r1 = segment
+    return np.minimum(r1, r0 + rate * (t - t0)) if rate > 0.0 else r0 + 0.0 * t
+
+
+def pipe_course(steps) -> list[tuple[float, float, float, float]]:
+    """The brake-pipe reduction at the driver's valve, one segment (t0, r0, rate, r1) per step
+    of a schedule: from the step's time t0 on, until the next step, r0 rising at ``rate``
+    [Pa/s] up to r1 (both inf once an emergency has vented the pipe). A service step with a
     ``rate`` drops the pipe gradually from where it was to its reduction, one without at once
     (never lowering it); a release sets the reduction that remains."""
-    reductions = []
-    t0 = r0 = rate = r1 = 0.0  # the pipe: from r0 at t0 at ``rate`` up to r1
+    course = []
+    segment = (0.0, 0.0, 0.0, 0.0)
     for step in steps:
-        now = min(r1, r0 + rate * (step.time - t0)) if rate > 0.0 else r0
-        reductions.append(now)
+        now = float(_along(segment, step.time))
         if step.action == "emergency":
-            t0, r0, rate, r1 = step.time, math.inf, 0.0, math.inf
+            segment = (step.time, math.inf, 0.0, math.inf)
         elif step.action == "release":
-            t0, r0, rate, r1 = step.time, step.reduction, 0.0, step.reduction
+            segment = (step.time, step.reduction, 0.0, step.reduction)
         elif step.rate is None:
-            t0, r0, rate, r1 = step.time, max(now, step.reduction), 0.0, max(now, step.reduction)
+            segment = (step.time, max(now, step.reduction), 0.0, max(now, step.reduction))
         else:
-            t0, r0, rate, r1 = step.time, now, step.rate, max(now, step.reduction)
-    return reductions
+            segment = (step.time, now, step.rate, max(now, step.reduction))
+        course.append(segment)
+    return course
+
+
+def pipe_reductions(steps) -> list[float]:
+    """The brake-pipe reduction [Pa] at the driver's valve when each step of a schedule comes,
+    before it acts (inf once an emergency has vented the pipe; :func:`pipe_course`)."""
+    course = pipe_course(steps)
+    return [float(_along(course[k - 1], step.time)) if k else 0.0 for k, step in enumerate(steps)]
+
+
+def brake_pipe_pressure(
+    times: np.ndarray,
+    steps,
+    emergency_delays: np.ndarray,
+    service_delays: np.ndarray,
+    running: float = RUNNING_PRESSURE,
+) -> np.ndarray:
+    """The brake-pipe pressure [Pa] at each vehicle (columns) at ``times`` (rows), as the
+    distributors see the command: the running pressure less the reduction at the driver's
+    valve (:func:`pipe_course`), each step's course reaching the vehicle after its wave's delay
+    (``emergency_delays`` for an emergency, ``service_delays`` for a service step or a
+    release; with an EP command both are the EP delay); a step that a later one overtakes on
+    its way never arrives (as for the distributor), and the pipe is at 0 once an emergency has
+    vented it. The model of the wave is a pure delay (physics.md §1.5): each drop arrives as
+    it left the valve, a gradual one as a ramp, a step at once; a real pipe's pressure falls
+    more gradually along the train."""
+    times = np.asarray(times, dtype=float)
+    course = pipe_course(steps)
+    out = np.empty((times.size, len(emergency_delays)))
+    for i in range(out.shape[1]):
+        delays = [
+            emergency_delays[i] if step.action == "emergency" else service_delays[i]
+            for step in steps
+        ]
+        arrivals = [step.time + d for step, d in zip(steps, delays, strict=True)]
+        kept = [k for k in range(len(steps)) if all(arrivals[k] < a for a in arrivals[k + 1 :])]
+        reduction = np.zeros(times.size)
+        for j, k in enumerate(kept):
+            end = arrivals[kept[j + 1]] if j + 1 < len(kept) else math.inf
+            here = (times >= arrivals[k]) & (times < end)
+            reduction[here] = _along(course[k], times[here] - delays[k])
+        out[:, i] = np.maximum(running - reduction, 0.0)
+    return out
 
 
 def service_target(reduction: float, p_max: float, full: float, minimum: float) -> float:

@@ -290,3 +290,54 @@ def test_an_emergency_just_after_a_release_brakes_every_vehicle(gap):
     p_max = result.brake_cylinder_pressure[-1].max()
     assert_allclose(result.brake_cylinder_pressure[-1], p_max, rtol=1e-12)
     assert 880.0 < result.metrics.stopping_distance < 1000.0
+
+
+def test_the_brake_pipe_pressure_at_each_vehicle_follows_the_wave():
+    """The brake-pipe pressure each vehicle's distributor sees (no output gave it): 5 bar
+    until the wave arrives (distance / speed: the emergency 250 m/s, service and release
+    180 m/s), then the driver's reduction as it left the valve: a 1.0 bar drop at
+    0.02 bar/s as a ramp, a release back to 0.5 bar, an emergency to 0; and a release that
+    an emergency overtakes on its way never arrives."""
+    from brakewave.physics.commands import RUNNING_PRESSURE, brake_pipe_pressure
+    from brakewave.scenario import CommandStep
+
+    steps = [
+        CommandStep(time=0.0, action="service", reduction=1e5, rate=2e3),
+        CommandStep(time=60.0, action="release", reduction=0.5e5),
+        CommandStep(time=80.0, action="emergency"),
+    ]
+    emergency, service = np.array([0.0, 1.0]), np.array([0.0, 1.4])
+    t = np.array([0.0, 1.0, 1.4, 11.4, 30.0, 61.0, 61.5, 79.0, 80.5, 81.0])
+    p = brake_pipe_pressure(t, steps, emergency, service) / 1e5
+    assert RUNNING_PRESSURE == 5e5
+    assert_allclose(p[:, 0], [5.0, 4.98, 4.972, 4.772, 4.4, 4.5, 4.5, 4.5, 0.0, 0.0])
+    assert_allclose(p[:, 1], [5.0, 5.0, 5.0, 4.8, 4.428, 4.0, 4.5, 4.5, 4.5, 0.0])
+    overtaken = [
+        CommandStep(time=0.0, action="service", reduction=1e5),
+        CommandStep(time=10.0, action="release"),
+        CommandStep(time=10.2, action="emergency"),
+    ]
+    far = brake_pipe_pressure(np.array([5.0, 10.5, 11.0, 20.0]), overtaken, [2.0], [2.8])
+    assert_allclose(far[:, 0] / 1e5, [4.0, 4.0, 4.0, 0.0])  # the release never arrives
+
+
+def test_a_run_reports_the_brake_pipe_pressure_its_distributors_respond_to():
+    """In a run, vehicle k's pipe has dropped the minimum reduction (0.3 bar) just when its
+    cylinder starts filling, less the sensitivity delay: the output and the distributor
+    agree. An emergency vents every vehicle's pipe at the wave's arrival."""
+    from brakewave.assembly import wave_arrival_times
+
+    schedule = [{"time": 0, "action": "service", "reduction": "1.0 bar", "rate": "0.02 bar/s"}]
+    result = bw.simulate(_coaches(BrakeCommand(kind="schedule", schedule=schedule)))
+    problem = assemble(result.scenario)
+    for k in (0, 2):
+        fills = problem.fill_f[k, : problem.fill_n[k]] > 0.0
+        onset = problem.veh[k, pm.V_START] + problem.fill_t[k, np.argmax(fills) - 1]
+        pipe = np.interp(onset - 0.2, result.time, result.brake_pipe_pressure[:, k])
+        assert_allclose(pipe, 5e5 - 0.3e5, rtol=1e-6)  # 0.2 s: the sensitivity delay
+    assert result.to_dataframe()["brake_pipe_pressure"].min() == pytest.approx(4e5)
+    emergency = bw.simulate("coaches-10x30t")
+    for k, arrival in enumerate(wave_arrival_times(emergency.scenario)):
+        pipe = emergency.brake_pipe_pressure[:, k]
+        assert np.all(pipe[emergency.time < arrival] == 5e5)
+        assert np.all(pipe[emergency.time >= arrival] == 0.0)
