@@ -14,6 +14,7 @@ RUN_FIGURES = (
     "coupling_travel.png",
     "speed.png",
     "brake_cylinder_pressure.png",
+    "brake_pipe_pressure.png",
     "brake_forces.png",
     "adhesion.png",
     "acceleration.png",

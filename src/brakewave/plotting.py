@@ -33,6 +33,7 @@ __all__ = [
     "plot_adhesion",
     "plot_brake_cylinder_pressure",
     "plot_brake_forces",
+    "plot_brake_pipe_pressure",
     "plot_braking_curve",
     "plot_coupling_force_map",
     "plot_coupling_forces",
@@ -661,6 +662,32 @@ def plot_brake_cylinder_pressure(result: Any, ax: Axes | None = None) -> Axes:
     )
 
 
+def plot_brake_pipe_pressure(result: Any, ax: Axes | None = None) -> Axes:
+    """Brake-pipe pressure at every vehicle against time, as its distributor receives the
+    driver's commands (:attr:`brakewave.results.Result.brake_pipe_pressure`).
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result; uses ``time`` [s] and ``brake_pipe_pressure`` [Pa, relative].
+    ax : Axes, optional
+        Axes to draw on; a new figure when omitted.
+
+    Returns
+    -------
+    Axes
+        The axes drawn on, pressure [bar] against time [s].
+    """
+    pressure = np.asarray(result.brake_pipe_pressure, dtype=float) / PASCAL_PER_BAR
+    return _plot_per_vehicle(
+        result,
+        ax,
+        pressure,
+        "Brake-pipe pressure as the distributors receive it",
+        "brake-pipe pressure [bar]",
+    )
+
+
 def plot_braking_curve(
     results: Any, ax: Axes | None = None, labels: Sequence[str] | None = None
 ) -> Axes:
@@ -863,7 +890,8 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
         is shorter than :data:`brakewave.metrics.ONSET_SHARE` of the run), ``peak_forces.png``,
         ``coupling_travel.png``, ``speed.png``,
         ``brake_cylinder_pressure.png`` and ``brake_forces.png`` (for a result with brake
-        forces); ``adhesion.png`` for a run with an adhesion model.
+        forces); ``brake_pipe_pressure.png`` for a schedule of commands; ``adhesion.png`` for
+        a run with an adhesion model.
     """
     wanted = set(RUN_FIGURES if names is None else names)
     plots = {
@@ -883,6 +911,9 @@ def render_run_figures(result: Any, names: Iterable[str] | None = None) -> dict[
         plots["coupling_force_map.png"] = plot_coupling_force_map
     if getattr(result, "brake_force", None) is not None:
         plots["brake_forces.png"] = plot_brake_forces
+    command = getattr(getattr(result, "scenario", None), "brake_command", None)
+    if getattr(command, "kind", None) == "schedule" and hasattr(result, "brake_pipe_pressure"):
+        plots["brake_pipe_pressure.png"] = plot_brake_pipe_pressure  # (an emergency: a step)
     available = getattr(result, "adhesion_available", None)
     if available is not None and np.any(np.isfinite(available)):
         plots["adhesion.png"] = plot_adhesion

@@ -389,6 +389,12 @@ class Result:
 
         return plot_speed(self, ax=ax)
 
+    def plot_brake_pipe_pressure(self, ax=None):
+        """:func:`brakewave.plotting.plot_brake_pipe_pressure` of this result."""
+        from brakewave.plotting import plot_brake_pipe_pressure
+
+        return plot_brake_pipe_pressure(self, ax=ax)
+
     def plot_brake_cylinder_pressure(self, ax=None):
         """Brake cylinder pressure of every vehicle against time."""
         from brakewave.plotting import plot_brake_cylinder_pressure

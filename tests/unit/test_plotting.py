@@ -489,3 +489,18 @@ def test_a_time_range_without_samples_says_what_the_run_has() -> None:
         match=r"holds no output sample: the run has samples from 0 to 10 s, every 0\.2 s",
     ):
         plotting.plot_coupling_forces(FakeResult(), time_range=(100.0, 200.0))
+
+
+def test_a_schedule_run_draws_the_brake_pipe_pressure() -> None:
+    """The brake-pipe pressure figure, one line per vehicle in bar, for a schedule of
+    commands (the founding case's emergency, a step to 0, gets none)."""
+    import brakewave
+
+    result = brakewave.simulate("coaches-10x30t-service")
+    assert "brake_pipe_pressure.png" in plotting.render_run_figures(result)
+    ax = plotting.plot_brake_pipe_pressure(result)
+    lines = ax.get_lines()[: result.n_vehicles]
+    assert np.array_equal(lines[9].get_ydata(), result.brake_pipe_pressure[:, 9] / 1e5)
+    assert ax.get_ylabel() == "brake-pipe pressure [bar]"
+    founding = brakewave.simulate("coaches-10x30t")
+    assert "brake_pipe_pressure.png" not in plotting.render_run_figures(founding)
