@@ -63,6 +63,37 @@ def test_same_table_on_two_workers(tmp_path, reference) -> None:
     pd.testing.assert_frame_equal(table, reference)  # bit for bit
 
 
+def test_the_default_takes_workers_only_where_they_pay_for_their_start(
+    tmp_path, reference, monkeypatch
+) -> None:
+    """Without `workers`, a small study of the founding case ran on every core, and 50
+    variants took 8.8 s on 2 workers against 2.9 s in one process (a worker's start-up
+    dominated). The first chunk now runs here, timed, and the rest on all cores only where
+    its time says they save more than their start-up; the table is the same either way."""
+    assert runner.workers_worth(0.25, 2, 5) == 1  # 50 founding-case variants
+    assert runner.workers_worth(50.0, 2, 200) == 2  # 10,000 of them
+    assert runner.workers_worth(4.0, 2, 10) == 1 and runner.workers_worth(6.0, 2, 10) == 2
+    assert runner.workers_worth(100.0, 8, 3) == 3 and runner.workers_worth(100.0, 1, 3) == 1
+    pools = []
+    local = runner._local
+
+    def recording(study, chunks, workers):
+        pools.append(workers)
+        yield from local(study, chunks, 1)  # (no processes spawned in the test)
+
+    monkeypatch.setattr(runner, "_local", recording)
+    monkeypatch.setattr(runner.os, "cpu_count", lambda: 2)
+    _, study = _study(tmp_path)
+    table = run_study(study, tmp_path / "small").table  # 16 variants: milliseconds each
+    assert pools == [2 - 1]  # the rest here too
+    pd.testing.assert_frame_equal(table, reference)
+    monkeypatch.setattr(runner, "WORKER_START", 1e-6)  # as if workers started at once
+    pools.clear()
+    table = run_study(study, tmp_path / "cheap-workers").table
+    assert pools == [2]
+    pd.testing.assert_frame_equal(table, reference)
+
+
 def test_dask_local_cluster(tmp_path, reference) -> None:
     distributed = pytest.importorskip("distributed")
     _, study = _study(tmp_path)

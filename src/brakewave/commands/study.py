@@ -49,7 +49,12 @@ def study(
     ] = None,
     workers: Annotated[
         int | None,
-        typer.Option("--workers", min=1, help="Local worker processes.", show_default="all cores"),
+        typer.Option(
+            "--workers",
+            min=1,
+            help="Local worker processes.",
+            show_default="all cores where they save more than their start-up, else 1",
+        ),
     ] = None,
     scheduler: Annotated[
         str | None,

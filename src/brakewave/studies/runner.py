@@ -22,6 +22,7 @@ import json
 import logging
 import os
 import threading
+import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
@@ -45,6 +46,7 @@ __all__ = [
     "run_study",
     "study_outputs",
     "table_payloads",
+    "workers_worth",
     "write_tables",
 ]
 
@@ -277,7 +279,9 @@ def run_study(
     directory : str or Path
         Output directory; a directory of an interrupted run of the same study is resumed.
     workers : int, optional
-        Local worker processes [-]; default all cores (``os.cpu_count()``). Ignored with
+        Local worker processes [-]. By default the first chunk runs in this process, and the
+        rest on all cores (``os.cpu_count()``) if its time says they would take longer than
+        a worker's start-up saves (:func:`workers_worth`), else here as well. Ignored with
         ``scheduler``.
     scheduler : str, optional
         Address of a Dask distributed scheduler (``"tcp://host:8786"``); brakewave must be
@@ -340,13 +344,44 @@ def _remove_start(directory: Path, existed: bool, *, finished: bool) -> None:
             directory.rmdir()
 
 
+WORKER_START = 2.5
+"""[s] What a local worker costs before its first variant: spawning it, importing brakewave
+and loading the compiled kernels (measured on 2 cores, 2026-12-18: 32 variants of the
+founding case took 0.4 s in this process and 2.5–3.1 s on 2 workers)."""
+
+
+def workers_worth(remaining: float, cores: int, chunks: int) -> int:
+    """How many local workers the default takes for chunks that would take ``remaining``
+    seconds in this process: all ``cores`` (no more than there are ``chunks``) where that
+    saves more than a worker's start-up (:data:`WORKER_START`), else 1 (this process)."""
+    pool = max(1, min(cores, chunks))
+    return pool if pool > 1 and remaining * (1.0 - 1.0 / pool) > WORKER_START else 1
+
+
+def _adaptive(study: Study, chunks, cores: int) -> Iterator[tuple[int, pd.DataFrame]]:
+    """The default without ``workers``: the first chunk in this process, timed; the rest on
+    as many workers as its time says they pay for (:func:`workers_worth`). A study of 50
+    founding-case variants took 8.8 s on 2 workers against 2.9 s in one process."""
+    if cores == 1 or len(chunks) < 2:
+        yield from _local(study, chunks, 1)
+        return
+    (first, stop), rest = chunks[0], chunks[1:]
+    start = time.perf_counter()
+    table = compute_chunk(study, first, stop)
+    per_variant = (time.perf_counter() - start) / (stop - first)
+    yield first, table
+    remaining = per_variant * sum(b - a for a, b in rest)
+    yield from _local(study, rest, workers_worth(remaining, cores, len(rest)))
+
+
 @contextmanager
 def _source(study: Study, todo, workers: int | None, scheduler: str | None):
     if scheduler is not None:
         generator = _dask(study, todo, scheduler)
+    elif workers is None:
+        generator = _adaptive(study, todo, os.cpu_count() or 1)
     else:
-        count_ = workers if workers is not None else (os.cpu_count() or 1)
-        generator = _local(study, todo, max(1, min(count_, len(todo) or 1)))
+        generator = _local(study, todo, max(1, min(workers, len(todo) or 1)))
     try:
         yield generator
     finally:
