@@ -571,18 +571,35 @@ def mean_deceleration(scenario: Scenario, time, speed, stopping_distance) -> flo
     return v * v / (2.0 * distance)
 
 
-def _light_masses(what: str, masses: list[tuple[int, float]], consequence: str) -> list[str]:
-    """The note of :func:`implausible_values` for the masses (vehicle number, kg) lighter
-    than :data:`LIGHTEST_VEHICLE` among ``masses``, if any."""
-    small = [(k, m) for k, m in masses if m < LIGHTEST_VEHICLE]
+def _unit_forgotten(
+    what: str,
+    values: list[tuple[int, float]],
+    limit: float,
+    quantity: str,
+    si: str,
+    meant: str,
+    aside=lambda value: "",
+    least: str = "little",
+) -> list[str]:
+    """The note of :func:`implausible_values` for the values (vehicle number, SI value)
+    below ``limit`` among ``values``, if any: ``what`` of those vehicles is the smallest of
+    them in ``si`` units (``aside(value)`` after it), as a ``quantity`` written without its
+    unit reads, where ``meant`` was meant."""
+    small = [(k, v) for k, v in values if v < limit]
     if not small:
         return []
-    many, least = len(small) > 1, min(m for _, m in small)
+    many, value = len(small) > 1, min(v for _, v in small)
     return [
         f"{what} of vehicle{'s' if many else ''} {ranges([k for k, _ in small])} is "
-        f"{'as little as ' if many else ''}{least:g} kg{consequence}: a mass written without a "
-        f'unit is read in kg (write "{least:g} t")'
+        f"{f'as {least} as ' if many else ''}{value:g} {si}{aside(value)}: a {quantity} "
+        f'written without a unit is read in {si} (write "{value:g} {meant}")'
     ]
+
+
+def _light_masses(what: str, masses: list[tuple[int, float]], consequence: str) -> list[str]:
+    """:func:`_unit_forgotten` for the masses (vehicle number, kg) lighter than
+    :data:`LIGHTEST_VEHICLE`, ``consequence`` after the value."""
+    return _unit_forgotten(what, masses, LIGHTEST_VEHICLE, "mass", "kg", "t", lambda _: consequence)
 
 
 def implausible_values(scenario: Scenario) -> list[str]:
@@ -623,35 +640,30 @@ def implausible_values(scenario: Scenario) -> list[str]:
     magnets = [
         (k, v.track_brake.attraction_force)
         for k, v in enumerate(vehicles, start=1)
-        if v.track_brake is not None and v.track_brake.attraction_force < WEAKEST_MAGNET
+        if v.track_brake is not None
     ]
-    if magnets:
-        force, many = min(f for _, f in magnets), len(magnets) > 1
-        notes.append(
-            f"the track brake magnets' attraction_force of vehicle{'s' if many else ''} "
-            f"{ranges([k for k, _ in magnets])} is {'as low as ' if many else ''}{force:g} N "
-            f"(35 to over 70 kN is usual): a force written without a unit is read in N (write "
-            f'"{force:g} kN")'
-        )
+    notes += _unit_forgotten(
+        "the track brake magnets' attraction_force", magnets, WEAKEST_MAGNET, "force", "N",
+        "kN", lambda _: " (35 to over 70 kN is usual)", "low",
+    )  # fmt: skip
     braked = [(k, v) for k, v in enumerate(vehicles, start=1) if v.brake is not None]
-    for key, what in (
-        ("max_pressure", "the maximum cylinder pressure"),
-        ("max_pressure_empty", "the empty stage's maximum cylinder pressure (max_pressure_empty)"),
+    for key, what, usual in (
+        ("max_pressure", "the maximum cylinder pressure", ""),
+        (
+            "max_pressure_empty",
+            "the empty stage's maximum cylinder pressure (max_pressure_empty)",
+            ", 2.2 bar empty",
+        ),
     ):
-        weak = [
+        pressures = [
             (k, getattr(v.distributor, key))
             for k, v in braked
-            if getattr(v.distributor, key) < WEAKEST_CYLINDER
-            and (key == "max_pressure" or v.distributor.load_control != "none")
+            if key == "max_pressure" or v.distributor.load_control != "none"
         ]
-        if weak:
-            pressure, many = min(p for _, p in weak), len(weak) > 1
-            notes.append(
-                f"{what} of vehicle{'s' if many else ''} {ranges([k for k, _ in weak])} is "
-                f"{'as low as ' if many else ''}{pressure:g} Pa ({pressure / 1e5:.3g} bar; 3.8 "
-                f"bar is usual{', 2.2 bar empty' if key != 'max_pressure' else ''}): a "
-                f'pressure written without a unit is read in Pa (write "{pressure:g} bar")'
-            )
+        notes += _unit_forgotten(
+            what, pressures, WEAKEST_CYLINDER, "pressure", "Pa", "bar",
+            lambda p, usual=usual: f" ({p / 1e5:.3g} bar; 3.8 bar is usual{usual})", "low",
+        )  # fmt: skip
     if scenario.initial_speed > FASTEST_TRAIN:
         speed = scenario.initial_speed
         notes.append(
